@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.13)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
+deal_ii_initialize_cached_variables()
+
+project(thrombosim CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
+endif()
+
+# The library: explicit source list (STYLE.md).
+add_library(thrombosim_lib
+  source/base/load_curve.cc
+  source/base/text.cc
+  source/base/time_stepper.cc
+  source/io/output_files.cc
+  source/io/parameters.cc
+  source/assembly/mixture_problem.cc
+  source/problems/analytic.cc
+  source/materials/microsphere.cc
+  source/materials/fibre_family.cc
+)
+target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(thrombosim_lib)
+# deal.II's Release flags are -O2 and more; keep our own warnings modest.
+target_compile_options(thrombosim_lib PRIVATE -Wall)
+
+add_executable(thrombosim app/main.cc)
+target_link_libraries(thrombosim thrombosim_lib)
+deal_ii_setup_target(thrombosim)
+
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(thrombosim_test name)
+  add_executable(${name} tests/test_main.cc ${ARGN})
+  target_link_libraries(${name} thrombosim_lib GTest::gtest)
+  deal_ii_setup_target(${name})
+  # Where the tests find the sources (examples) and the program (command-line tests).
+  target_compile_definitions(${name} PRIVATE
+    THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    THROMBOSIM_BINARY="$<TARGET_FILE:thrombosim>")
+  add_dependencies(${name} thrombosim)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc)
+thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
+# The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
+target_compile_definitions(test_materials PRIVATE
+  THROMBOSIM_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+thrombosim_test(test_regression tests/regression/test_biphasic.cc)
+thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
+thrombosim_test(test_cli tests/regression/test_cli.cc)
+
+# Formatting is part of the test suite (STYLE.md, habit 9).
+add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
+
+# Benchmarks: built with the project, run by scripts/bench, never by ctest.
+add_executable(bench_consolidation bench/bench_consolidation.cc)
+target_link_libraries(bench_consolidation thrombosim_lib)
+target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(bench_consolidation)

@@ -1,0 +1,111 @@
+/**
+ * @file
+ * The thrombosim command line:
+ *   thrombosim run FILE.prm [-o DIR] [--set "Section/Name=value" ...]
+ *   thrombosim check FILE.prm [--set ...]
+ *   thrombosim parameters [--markdown]
+ */
+
+#include <deal.II/base/mpi.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/thrombosim.h>
+
+#include <cstring>
+#include <iostream>
+
+namespace
+{
+  const char *usage = "usage:\n"
+                      "  thrombosim run FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
+                      "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
+                      "  thrombosim parameters [--markdown]\n";
+
+  int
+  fail(const std::string &what, const int code = 1)
+  {
+    // One line, whatever the message's origin (deal.II wraps its texts).
+    std::string line;
+    bool        space = false;
+    for (const char c : what)
+      if (c == '\n' || c == '\t' || c == ' ')
+        space = !line.empty();
+      else
+        {
+          if (space)
+            line += ' ';
+          line += c;
+          space = false;
+        }
+    std::cerr << "thrombosim: error: " << line << std::endl;
+    return code;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  if (argc < 2)
+    {
+      if (root)
+        std::cerr << usage;
+      return 2;
+    }
+  const std::string command = argv[1];
+  try
+    {
+      if (command == "parameters")
+        {
+          const bool md = argc > 2 && std::strcmp(argv[2], "--markdown") == 0;
+          if (root)
+            std::cout << thrombosim::parameter_reference(md);
+          return 0;
+        }
+      if (command != "run" && command != "check")
+        {
+          if (root)
+            std::cerr << "thrombosim: unknown command '" << command << "'\n" << usage;
+          return 2;
+        }
+      thrombosim::RunOptions options;
+      for (int i = 2; i < argc; ++i)
+        {
+          const std::string a = argv[i];
+          if ((a == "-o" || a == "--output") && i + 1 < argc)
+            options.output_directory = argv[++i];
+          else if (a == "--set" && i + 1 < argc)
+            options.overrides.emplace_back(argv[++i]);
+          else if (!a.empty() && a[0] == '-')
+            throw thrombosim::InputError("unknown option '" + a +
+                                         "' (thrombosim without arguments prints the usage)");
+          else if (options.input.empty())
+            options.input = a;
+          else
+            throw thrombosim::InputError("more than one parameter file given ('" + options.input +
+                                         "', '" + a + "')");
+        }
+      if (options.input.empty())
+        throw thrombosim::InputError("no parameter file given (thrombosim without arguments "
+                                     "prints the usage)");
+      options.check_only             = command == "check";
+      const thrombosim::RunSummary s = thrombosim::run(options);
+      if (root && command == "check")
+        std::cout << "thrombosim: " << options.input << " is valid" << std::endl;
+      (void)s;
+      return 0;
+    }
+  catch (const thrombosim::InputError &e)
+    {
+      return root ? fail(e.what(), 1) : 1;
+    }
+  catch (const thrombosim::PhysicsError &e)
+    {
+      return root ? fail(std::string("the run stopped: ") + e.what(), 3) : 3;
+    }
+  catch (const std::exception &e)
+    {
+      return root ? fail(std::string("internal error: ") + e.what(), 4) : 4;
+    }
+}

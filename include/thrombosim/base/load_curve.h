@@ -1,0 +1,60 @@
+#pragma once
+
+/**
+ * @file
+ * Piecewise-linear load curves f(t) given by (t_i, f_i) pairs, held constant outside the
+ * first and last point. A registry maps the names used in the parameter file to curves.
+ */
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace thrombosim
+{
+  class LoadCurve
+  {
+  public:
+    /** The constant curve f = 1. */
+    LoadCurve() = default;
+
+    /** @p points sorted by strictly increasing time. */
+    explicit LoadCurve(std::vector<std::pair<double, double>> points);
+
+    double
+    value(const double t) const;
+
+    /** Times of the curve's points: the time stepper treats them as must-points. */
+    std::vector<double>
+    breakpoints() const;
+
+  private:
+    std::vector<std::pair<double, double>> points;
+  };
+
+  class LoadCurveRegistry
+  {
+  public:
+    /**
+     * Parses "name: t v, t v, ...; name2: ..." (semicolon between curves, comma between
+     * points). Throws InputError naming the offending text.
+     */
+    void
+    parse(const std::string &text);
+
+    /** The curve called @p name; "" and "none" mean the constant 1. */
+    const LoadCurve &
+    get(const std::string &name) const;
+
+    bool
+    has(const std::string &name) const;
+
+    std::vector<double>
+    all_breakpoints() const;
+
+  private:
+    std::map<std::string, LoadCurve> curves;
+    LoadCurve                        constant_one;
+  };
+} // namespace thrombosim

@@ -1,0 +1,72 @@
+#pragma once
+
+/**
+ * @file
+ * Adaptive backward-Euler time stepping: the step grows by a factor when Newton converged in
+ * at most a target number of iterations, is cut back after a failed step, stays within
+ * [dt_min, dt_max], and is shortened so that every must-point is hit exactly.
+ */
+
+#include <vector>
+
+namespace thrombosim
+{
+  class TimeStepper
+  {
+  public:
+    struct Settings
+    {
+      double              start_time      = 0.;
+      double              end_time        = 1.;
+      double              initial_step    = 0.1;
+      double              min_step        = 1e-6;
+      double              max_step        = 1.;
+      double              growth          = 1.5;
+      double              cutback         = 0.5;
+      unsigned int        easy_iterations = 4;
+      std::vector<double> must_points;
+      /** Restart from the initial step after each must-point (loads change there). */
+      bool reset_at_must_points = false;
+    };
+
+    explicit TimeStepper(const Settings &settings);
+
+    double
+    time() const
+    {
+      return t;
+    }
+
+    bool
+    finished() const;
+
+    /** The step to try next, shortened to land on the next must-point. */
+    double
+    next_step() const;
+
+    /** The step next_step() proposed was taken, with @p newton_iterations iterations. */
+    void
+    accept(const unsigned int newton_iterations);
+
+    /** The proposed step failed; returns false when the step cannot be cut any further. */
+    bool
+    reject();
+
+    /** True if the last accepted step ended on a must-point. */
+    bool
+    at_must_point() const
+    {
+      return landed_on_must_point;
+    }
+
+  private:
+    Settings            s;
+    double              t;
+    double              dt;
+    std::vector<double> must;
+    bool                landed_on_must_point = false;
+
+    double
+    next_must_point() const;
+  };
+} // namespace thrombosim

@@ -1,0 +1,158 @@
+#pragma once
+
+/**
+ * @file
+ * The parameters of a run. Each group declares its own subsection of the parameter file with a
+ * range pattern and the unit in its help text; parse() reads them back into plain structs so
+ * that nothing downstream compares strings in a loop.
+ *
+ * This header is deliberately light (no deal.II): the application and the tests include it.
+ */
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace thrombosim
+{
+  /** One boundary condition entry: boundary id, (component,) value and load curve. */
+  struct BoundaryEntry
+  {
+    unsigned int boundary_id = 0;
+    std::string  component; // displacement only: x, y, z (3D) or r, z (axisymmetric)
+    double       value = 0.;
+    std::string  curve;
+  };
+
+  struct ProbePoint
+  {
+    std::string           name;
+    std::array<double, 3> x{{0., 0., 0.}};
+  };
+
+  struct Parameters
+  {
+    // Problem
+    bool axisymmetric = false;
+
+    struct Mesh
+    {
+      std::string               type = "box";
+      std::string               file;
+      std::vector<double>       box_size;
+      std::vector<unsigned int> box_subdivisions;
+      double                    inner_radius = 0.;
+      double                    outer_radius = 1.;
+      double                    length       = 1.;
+      unsigned int              radial_cells = 4;
+      unsigned int              axial_cells  = 4;
+      unsigned int              refinements  = 0;
+      double                    distortion   = 0.;
+    } mesh;
+
+    struct FiniteElement
+    {
+      unsigned int degree_u = 2;
+      unsigned int degree_p = 1;
+    } fe;
+
+    struct Material
+    {
+      double      mu               = 0.0038;
+      double      lambda           = 0.058;
+      double      phi_s0           = 0.2;
+      std::string permeability_law = "J^-2 b";
+      double      p0               = 0.;
+      double      p1               = 0.91;
+    } material;
+
+    struct Time
+    {
+      double              end_time        = 1.;
+      double              initial_step    = 0.1;
+      double              min_step        = 1e-6;
+      double              max_step        = 1.;
+      double              growth          = 1.5;
+      double              cutback         = 0.5;
+      unsigned int        easy_iterations = 4;
+      std::vector<double> must_points;
+      bool                reset_at_must_points = true;
+    } time;
+
+    struct Newton
+    {
+      unsigned int max_iterations     = 15;
+      double       residual_tolerance = 1e-8;
+      double       update_tolerance   = 1e-8;
+      double       absolute_residual  = 1e-13;
+      bool         line_search        = true;
+    } newton;
+
+    struct LinearSolver
+    {
+      std::string  type           = "direct";
+      double       tolerance      = 1e-10;
+      unsigned int max_iterations = 2000;
+    } solver;
+
+    std::string load_curves;
+
+    struct Boundary
+    {
+      std::vector<BoundaryEntry> displacement;
+      std::vector<BoundaryEntry> pressure;
+      std::vector<BoundaryEntry> fluid_pressure;
+      std::vector<BoundaryEntry> fluid_flux;
+    } bc;
+
+    struct Output
+    {
+      std::string               directory = "output";
+      bool                      vtu       = true;
+      unsigned int              vtu_every = 1;
+      std::vector<ProbePoint>   probes;
+      std::vector<unsigned int> boundary_reports;
+      bool                      progress = true;
+    } output;
+
+    unsigned int
+    dim() const
+    {
+      return axisymmetric ? 2 : 3;
+    }
+  };
+
+  /** One parameter as the reference lists it. */
+  struct ParameterDescription
+  {
+    std::string section, name, default_value, allowed, help;
+  };
+
+  /** Every parameter, in declaration order. */
+  std::vector<ParameterDescription>
+  parameter_descriptions();
+
+  /** Declares every parameter of thrombosim in @p prm. */
+  void
+  declare_parameters(dealii::ParameterHandler &prm);
+
+  /** Reads the values back; throws InputError on malformed list entries. */
+  Parameters
+  parse_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * Reads @p file (or, if @p is_text, the parameter text itself), then applies each override
+   * "Section/Sub/Name=value". Throws InputError with one clear message naming the file, the
+   * line or the parameter, the bad value and what is allowed.
+   */
+  Parameters
+  read_parameters(dealii::ParameterHandler       &prm,
+                  const std::string              &file_or_text,
+                  const bool                      is_text,
+                  const std::vector<std::string> &overrides);
+} // namespace thrombosim

@@ -1,0 +1,83 @@
+#pragma once
+
+/**
+ * @file
+ * The public entry points of the thrombosim library. This header is light on purpose: the
+ * application and the tests include it, the deal.II machinery stays in the library.
+ */
+
+#include <string>
+#include <vector>
+
+namespace thrombosim
+{
+  /** A table of numbers with named columns, as written to a CSV file. */
+  struct Table
+  {
+    std::vector<std::string>         columns;
+    std::vector<std::vector<double>> rows;
+
+    /** Index of column @p name; throws std::out_of_range if absent. */
+    std::size_t
+    column(const std::string &name) const;
+
+    /** Value of column @p name in row @p row. */
+    double
+    at(const std::size_t row, const std::string &name) const
+    {
+      return rows.at(row).at(column(name));
+    }
+  };
+
+  /** Per-iteration norms of one Newton solve, each field normalised as in the log. */
+  struct NewtonHistory
+  {
+    double                           time = 0.;
+    std::vector<std::vector<double>> residual; // [iteration][field]
+    std::vector<std::vector<double>> update;   // [iteration][field]
+  };
+
+  /** What a run did, for tests and benchmarks. Rank 0 holds the tables. */
+  struct RunSummary
+  {
+    unsigned long              n_dofs            = 0;
+    unsigned long              n_cells           = 0;
+    unsigned int               steps             = 0;
+    unsigned int               failed_steps      = 0;
+    unsigned int               newton_iterations = 0;
+    double                     wall_seconds      = 0.;
+    Table                      probes;     // time, <probe>_u<c>, <probe>_p, <probe>_J
+    Table                      boundaries; // time, b<id>_F<c>, b<id>_Q
+    std::vector<NewtonHistory> newton;
+  };
+
+  struct RunOptions
+  {
+    /** A file name, or the parameter text itself when @p is_text. */
+    std::string              input;
+    bool                     is_text = false;
+    std::vector<std::string> overrides;
+    /** Non-empty: overrides Output/Directory. */
+    std::string output_directory;
+    /** Silence console output (tests). */
+    bool quiet = false;
+    /** Only read the input and build the mesh (thrombosim check). */
+    bool check_only = false;
+  };
+
+  /** Runs a case. Throws InputError on bad input, PhysicsError if the run cannot go on. */
+  RunSummary
+  run(const RunOptions &options);
+
+  /**
+   * The assembled global Jacobian at the state reached after @p steps time steps of the case,
+   * perturbed by a random state of relative size @p perturbation, against central finite
+   * differences of the residual: returns max_ij |K_ij - K^FD_ij| / max_ij |K_ij|.
+   */
+  double
+  jacobian_error(const RunOptions &options, const unsigned int steps, const double perturbation);
+
+  /** Every parameter with its default, pattern and help text. */
+  std::string
+  parameter_reference(const bool markdown);
+} // namespace thrombosim

@@ -1,0 +1,97 @@
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/time_stepper.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace thrombosim
+{
+  namespace
+  {
+    // Relative closeness under which two times are the same instant.
+    double
+    time_eps(const double scale)
+    {
+      return 1e-12 * std::max(1., std::abs(scale));
+    }
+  } // namespace
+
+  TimeStepper::TimeStepper(const Settings &settings)
+    : s(settings)
+    , t(settings.start_time)
+    , dt(settings.initial_step)
+  {
+    if (!(s.end_time > s.start_time))
+      throw InputError("Time/End time must be larger than the start time");
+    if (!(s.min_step > 0. && s.min_step <= s.initial_step && s.initial_step <= s.max_step))
+      throw InputError("Time: need 0 < Minimum step <= Initial step <= Maximum step");
+    for (const double m : s.must_points)
+      if (m > s.start_time + time_eps(m) && m < s.end_time - time_eps(m))
+        must.push_back(m);
+    must.push_back(s.end_time);
+    std::sort(must.begin(), must.end());
+    must.erase(std::unique(must.begin(),
+                           must.end(),
+                           [](const double a, const double b) {
+                             return std::abs(a - b) <= time_eps(b);
+                           }),
+               must.end());
+  }
+
+  bool
+  TimeStepper::finished() const
+  {
+    return t >= s.end_time - time_eps(s.end_time);
+  }
+
+  double
+  TimeStepper::next_must_point() const
+  {
+    for (const double m : must)
+      if (m > t + time_eps(m))
+        return m;
+    return s.end_time;
+  }
+
+  double
+  TimeStepper::next_step() const
+  {
+    const double m = next_must_point();
+    // Land on the must-point rather than leave a sliver: within 1.1 steps take it whole,
+    // within two steps split the remainder evenly.
+    const double remaining = m - t;
+    if (remaining <= 1.1 * dt)
+      return remaining;
+    if (remaining < 2. * dt)
+      return 0.5 * remaining;
+    return dt;
+  }
+
+  void
+  TimeStepper::accept(const unsigned int newton_iterations)
+  {
+    const double taken   = next_step();
+    const double m       = next_must_point();
+    landed_on_must_point = std::abs(t + taken - m) <= time_eps(m);
+    t                    = landed_on_must_point ? m : t + taken;
+    // A step shortened to hit a must-point says nothing about the step size Newton can take.
+    if (taken >= dt * (1. - 1e-12) || !landed_on_must_point)
+      dt = taken;
+    if (newton_iterations <= s.easy_iterations)
+      dt *= s.growth;
+    if (landed_on_must_point && s.reset_at_must_points)
+      dt = s.initial_step;
+    dt = std::min(std::max(dt, s.min_step), s.max_step);
+  }
+
+  bool
+  TimeStepper::reject()
+  {
+    const double taken = next_step();
+    if (taken <= s.min_step * (1. + 1e-12))
+      return false;
+    dt = std::max(taken * s.cutback, s.min_step);
+    return true;
+  }
+} // namespace thrombosim

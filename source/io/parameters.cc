@@ -1,0 +1,492 @@
+#include <deal.II/base/parameter_handler.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/io/parameters.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace thrombosim
+{
+  using dealii::ParameterHandler;
+  using dealii::Patterns::Anything;
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+
+  namespace
+  {
+    const double inf = Double::max_double_value;
+
+    /** "id component value [curve]" entries separated by ';'. */
+    std::vector<BoundaryEntry>
+    parse_entries(const std::string &text, const std::string &name, const bool with_component)
+    {
+      std::vector<BoundaryEntry> out;
+      for (const std::string &entry : split(text, ';'))
+        {
+          const std::vector<std::string> w = words(entry);
+          const std::size_t              n = with_component ? 3 : 2;
+          if (w.size() < n || w.size() > n + 1)
+            throw InputError("Boundary conditions/" + name + ": entry '" + entry + "' must read '" +
+                             (with_component ? "id component value [curve]" : "id value [curve]") +
+                             "'");
+          BoundaryEntry e;
+          const auto    id = parse_numbers(w[0], "Boundary conditions/" + name + " boundary id");
+          if (id[0] < 0 || id[0] != static_cast<unsigned int>(id[0]))
+            throw InputError("Boundary conditions/" + name + ": boundary id '" + w[0] +
+                             "' must be a non-negative integer");
+          e.boundary_id = static_cast<unsigned int>(id[0]);
+          if (with_component)
+            e.component = w[1];
+          e.value = parse_numbers(w[n - 1], "Boundary conditions/" + name + " value")[0];
+          if (w.size() == n + 1)
+            e.curve = w[n];
+          out.push_back(e);
+        }
+      return out;
+    }
+  } // namespace
+
+  namespace
+  {
+    /** What declare_parameters() declared, in order, for the reference listing. */
+    std::vector<ParameterDescription> &
+    catalog()
+    {
+      static std::vector<ParameterDescription> c;
+      return c;
+    }
+
+    std::vector<std::string> &
+    section_path()
+    {
+      static std::vector<std::string> p;
+      return p;
+    }
+
+    void
+    enter(ParameterHandler &prm, const std::string &name)
+    {
+      prm.enter_subsection(name);
+      section_path().push_back(name);
+    }
+
+    void
+    leave(ParameterHandler &prm)
+    {
+      prm.leave_subsection();
+      section_path().pop_back();
+    }
+
+    void
+    declare(ParameterHandler                    &prm,
+            const std::string                   &name,
+            const std::string                   &default_value,
+            const dealii::Patterns::PatternBase &pattern,
+            const std::string                   &help)
+    {
+      prm.declare_entry(name, default_value, pattern, help);
+      std::string section;
+      for (const auto &s : section_path())
+        section += (section.empty() ? "" : "/") + s;
+      catalog().push_back({section,
+                           name,
+                           default_value,
+                           pattern.description(dealii::Patterns::PatternBase::OutputStyle::Text),
+                           help});
+    }
+  } // namespace
+
+  void
+  declare_parameters(ParameterHandler &prm)
+  {
+    catalog().clear();
+    section_path().clear();
+    enter(prm, "Problem");
+    declare(prm,
+            "Geometry",
+            "3d",
+            Selection("3d|axisymmetric"),
+            "3d, or axisymmetric (r-z plane, x = r >= 0, y = z, hoop terms and 2 pi r "
+            "weighting).");
+    leave(prm);
+
+    enter(prm, "Mesh");
+    declare(prm,
+            "Type",
+            "box",
+            Selection("box|annulus|quarter annulus|quarter cylinder|gmsh"),
+            "Built-in generator or a Gmsh file. box: boundary ids 0/1 at x min/max, "
+            "2/3 at y min/max, 4/5 at z min/max (axisymmetric: 0/1 at r min/max, 2/3 "
+            "at z min/max). annulus (axisymmetric rectangle [inner, outer] x "
+            "[0, length], ids as box). quarter annulus / quarter cylinder (3D, "
+            "x,y >= 0, z in [0, length]): 0 inner surface, 1 outer surface, 2 plane "
+            "x = 0, 3 plane y = 0, 4 z = 0, 5 z = length.");
+    declare(prm,
+            "File",
+            "",
+            Anything(),
+            "Gmsh .msh file (Type = gmsh); physical tags "
+            "become boundary and material ids.");
+    declare(prm, "Box size", "1, 1, 1", Anything(), "Box edge lengths in x, y(, z) [mm].");
+    declare(prm, "Box subdivisions", "1, 1, 4", Anything(), "Cells per box edge.");
+    declare(prm, "Inner radius", "0", Double(0, inf), "Annulus inner radius [mm].");
+    declare(prm, "Outer radius", "1", Double(0, inf), "Annulus/cylinder outer radius [mm].");
+    declare(prm, "Length", "1", Double(0, inf), "Annulus/cylinder length along z [mm].");
+    declare(prm, "Radial cells", "4", Integer(1, 10000), "Cells across the radius.");
+    declare(prm, "Axial cells", "4", Integer(1, 10000), "Cells along the length.");
+    declare(prm, "Global refinements", "0", Integer(0, 10), "Uniform refinements.");
+    declare(prm,
+            "Distortion",
+            "0",
+            Double(0, 0.4),
+            "Random vertex displacement as a fraction of the cell size (tests).");
+    leave(prm);
+
+    enter(prm, "Finite element");
+    declare(prm, "Displacement degree", "2", Integer(1, 4), "Polynomial degree of u.");
+    declare(prm, "Pressure degree", "1", Integer(1, 4), "Polynomial degree of p-tilde.");
+    leave(prm);
+
+    enter(prm, "Material");
+    declare(prm,
+            "Solid volume fraction",
+            "0.2",
+            Double(0, 0.999),
+            "phi_r0^s, referential solid volume fraction [-] (Table 1: 0.2).");
+    enter(prm, "Ground substance");
+    declare(prm, "mu", "0.0038", Double(0, inf), "Shear modulus mu [MPa] (Table 1).");
+    declare(prm, "lambda", "0.058", Double(0, inf), "Lame parameter lambda [MPa] (Table 1).");
+    leave(prm);
+    enter(prm, "Permeability");
+    declare(prm,
+            "Law",
+            "J^-2 b",
+            Selection("J^-2 b|isochoric"),
+            "Spatial permeability k = p0 I + p1 J^-2 b (eq. 16 as printed) or the "
+            "isochoric alternative k = p0 I + p1 J^-2/3 b (MODEL.md section 5).");
+    declare(prm, "p0", "0", Double(0, inf), "p0 [mm^4/(N s)] (Table 1: 0).");
+    declare(prm, "p1", "0.91", Double(0, inf), "p1 [mm^4/(N s)] (Table 1: 0.91).");
+    leave(prm);
+    leave(prm);
+
+    enter(prm, "Time");
+    declare(prm, "End time", "1", Double(0, inf), "End of the simulation [s].");
+    declare(prm, "Initial step", "0.1", Double(0, inf), "First time step [s].");
+    declare(prm, "Minimum step", "1e-6", Double(0, inf), "Smallest step before giving up [s].");
+    declare(prm, "Maximum step", "1", Double(0, inf), "Largest step [s].");
+    declare(prm, "Growth factor", "1.5", Double(1, 10), "Step growth after an easy step.");
+    declare(prm, "Cutback factor", "0.5", Double(0.01, 0.99), "Step reduction after a failure.");
+    declare(prm,
+            "Easy iterations",
+            "4",
+            Integer(0, 100),
+            "A step that converged in at most this many Newton iterations grows.");
+    declare(prm, "Must points", "", Anything(), "Times that are hit exactly [s], comma separated.");
+    declare(prm,
+            "Reset step at must points",
+            "true",
+            Bool(),
+            "After a must-point (load-curve points included) restart from the initial "
+            "step: loads change their rate there.");
+    leave(prm);
+
+    enter(prm, "Newton");
+    declare(prm, "Max iterations", "15", Integer(1, 1000), "Newton iterations per step.");
+    declare(prm,
+            "Residual tolerance",
+            "1e-8",
+            Double(0, 1),
+            "Per field: residual norm relative to the step's first iteration.");
+    declare(prm,
+            "Update tolerance",
+            "1e-8",
+            Double(0, 1),
+            "Per field: update norm relative to the field's solution norm.");
+    declare(prm,
+            "Absolute residual",
+            "1e-13",
+            Double(0, 1),
+            "Per field: a residual below this is converged whatever its first value "
+            "[N for u, mm^3 for p-tilde].");
+    declare(prm, "Line search", "true", Bool(), "Backtracking on the residual norm.");
+    leave(prm);
+
+    enter(prm, "Linear solver");
+    declare(prm,
+            "Type",
+            "direct",
+            Selection("direct|iterative"),
+            "direct: sparse LU (Trilinos Amesos KLU, any number of ranks); "
+            "iterative: GMRES with an ILU preconditioner.");
+    declare(prm, "Tolerance", "1e-10", Double(0, 1), "Iterative: relative residual.");
+    declare(prm, "Max iterations", "2000", Integer(1, 1000000), "Iterative: iterations.");
+    leave(prm);
+
+    enter(prm, "Load curves");
+    declare(prm,
+            "Curves",
+            "",
+            Anything(),
+            "Piecewise-linear curves 'name: t v, t v, ...; name2: ...' [s, -]; held "
+            "constant outside their points, whose times are must-points.");
+    leave(prm);
+
+    enter(prm, "Boundary conditions");
+    declare(prm,
+            "Displacement",
+            "",
+            Anything(),
+            "Prescribed displacement 'id component value [curve]; ...' [mm]; "
+            "component x|y|z (axisymmetric r|z). In axisymmetric runs u_r = 0 on the "
+            "axis is added automatically.");
+    declare(prm,
+            "Pressure",
+            "",
+            Anything(),
+            "Normal pressure (follower load, traction -p n) 'id value [curve]; ...' [MPa].");
+    declare(prm,
+            "Fluid pressure",
+            "",
+            Anything(),
+            "Prescribed effective fluid pressure p-tilde 'id value [curve]; ...' [MPa]; "
+            "0 = free draining.");
+    declare(prm,
+            "Fluid flux",
+            "",
+            Anything(),
+            "Prescribed outward referential fluid flux W.N 'id value [curve]; ...' "
+            "[mm/s]. Boundaries without a fluid condition are impermeable.");
+    leave(prm);
+
+    enter(prm, "Output");
+    declare(prm, "Directory", "output", Anything(), "Output folder (created).");
+    declare(prm, "VTU", "true", Bool(), "Write the PVD/VTU time series.");
+    declare(prm,
+            "VTU every",
+            "1",
+            Integer(1, 1000000),
+            "Write VTU every n-th step and at "
+            "must-points.");
+    declare(prm,
+            "Probes",
+            "",
+            Anything(),
+            "Named points 'name: x y z; ...' [mm] (axisymmetric: r z) whose u, p-tilde "
+            "and J go to probes.csv.");
+    declare(prm,
+            "Boundary reports",
+            "",
+            Anything(),
+            "Boundary ids whose reaction force [N] and fluid outflow [mm^3/s] go to "
+            "boundaries.csv.");
+    declare(prm, "Progress", "true", Bool(), "One-line progress display on a terminal.");
+    leave(prm);
+  }
+
+  Parameters
+  parse_parameters(ParameterHandler &prm)
+  {
+    Parameters p;
+    prm.enter_subsection("Problem");
+    p.axisymmetric = prm.get("Geometry") == "axisymmetric";
+    prm.leave_subsection();
+
+    prm.enter_subsection("Mesh");
+    p.mesh.type     = prm.get("Type");
+    p.mesh.file     = prm.get("File");
+    p.mesh.box_size = parse_numbers(prm.get("Box size"), "Mesh/Box size");
+    for (const double s : parse_numbers(prm.get("Box subdivisions"), "Mesh/Box subdivisions"))
+      {
+        if (s < 1 || s != static_cast<unsigned int>(s))
+          throw InputError("Mesh/Box subdivisions: '" + std::to_string(s) +
+                           "' must be a positive integer");
+        p.mesh.box_subdivisions.push_back(static_cast<unsigned int>(s));
+      }
+    for (const double s : p.mesh.box_size)
+      if (!(s > 0))
+        throw InputError("Mesh/Box size: every edge length must be positive");
+    p.mesh.inner_radius = prm.get_double("Inner radius");
+    p.mesh.outer_radius = prm.get_double("Outer radius");
+    p.mesh.length       = prm.get_double("Length");
+    p.mesh.radial_cells = prm.get_integer("Radial cells");
+    p.mesh.axial_cells  = prm.get_integer("Axial cells");
+    p.mesh.refinements  = prm.get_integer("Global refinements");
+    p.mesh.distortion   = prm.get_double("Distortion");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Finite element");
+    p.fe.degree_u = prm.get_integer("Displacement degree");
+    p.fe.degree_p = prm.get_integer("Pressure degree");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Material");
+    p.material.phi_s0 = prm.get_double("Solid volume fraction");
+    prm.enter_subsection("Ground substance");
+    p.material.mu     = prm.get_double("mu");
+    p.material.lambda = prm.get_double("lambda");
+    prm.leave_subsection();
+    prm.enter_subsection("Permeability");
+    p.material.permeability_law = prm.get("Law");
+    p.material.p0               = prm.get_double("p0");
+    p.material.p1               = prm.get_double("p1");
+    prm.leave_subsection();
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time");
+    p.time.end_time             = prm.get_double("End time");
+    p.time.initial_step         = prm.get_double("Initial step");
+    p.time.min_step             = prm.get_double("Minimum step");
+    p.time.max_step             = prm.get_double("Maximum step");
+    p.time.growth               = prm.get_double("Growth factor");
+    p.time.cutback              = prm.get_double("Cutback factor");
+    p.time.easy_iterations      = prm.get_integer("Easy iterations");
+    p.time.must_points          = parse_numbers(prm.get("Must points"), "Time/Must points");
+    p.time.reset_at_must_points = prm.get_bool("Reset step at must points");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Newton");
+    p.newton.max_iterations     = prm.get_integer("Max iterations");
+    p.newton.residual_tolerance = prm.get_double("Residual tolerance");
+    p.newton.update_tolerance   = prm.get_double("Update tolerance");
+    p.newton.absolute_residual  = prm.get_double("Absolute residual");
+    p.newton.line_search        = prm.get_bool("Line search");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Linear solver");
+    p.solver.type           = prm.get("Type");
+    p.solver.tolerance      = prm.get_double("Tolerance");
+    p.solver.max_iterations = prm.get_integer("Max iterations");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Load curves");
+    p.load_curves = prm.get("Curves");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Boundary conditions");
+    p.bc.displacement   = parse_entries(prm.get("Displacement"), "Displacement", true);
+    p.bc.pressure       = parse_entries(prm.get("Pressure"), "Pressure", false);
+    p.bc.fluid_pressure = parse_entries(prm.get("Fluid pressure"), "Fluid pressure", false);
+    p.bc.fluid_flux     = parse_entries(prm.get("Fluid flux"), "Fluid flux", false);
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    p.output.directory = prm.get("Directory");
+    p.output.vtu       = prm.get_bool("VTU");
+    p.output.vtu_every = prm.get_integer("VTU every");
+    for (const std::string &entry : split(prm.get("Probes"), ';'))
+      {
+        const auto colon = entry.find(':');
+        if (colon == std::string::npos)
+          throw InputError("Output/Probes: entry '" + entry + "' must read 'name: x y z'");
+        ProbePoint pp;
+        pp.name = trim(entry.substr(0, colon));
+        const std::vector<double> x =
+          parse_numbers(entry.substr(colon + 1), "Output/Probes '" + pp.name + "'");
+        if (x.size() != p.dim() || pp.name.empty())
+          throw InputError("Output/Probes: entry '" + entry + "' needs a name and " +
+                           std::to_string(p.dim()) + " coordinates");
+        for (unsigned int d = 0; d < x.size(); ++d)
+          pp.x[d] = x[d];
+        p.output.probes.push_back(pp);
+      }
+    for (const double id : parse_numbers(prm.get("Boundary reports"), "Output/Boundary reports"))
+      p.output.boundary_reports.push_back(static_cast<unsigned int>(id));
+    p.output.progress = prm.get_bool("Progress");
+    prm.leave_subsection();
+
+    // Cross-checks that no single pattern can express.
+    if (p.mesh.type == "gmsh" && p.mesh.file.empty())
+      throw InputError("Mesh/File: Type = gmsh needs a file name");
+    if ((p.mesh.type == "quarter annulus" || p.mesh.type == "quarter cylinder") && p.axisymmetric)
+      throw InputError("Mesh/Type = " + p.mesh.type +
+                       " is a 3D mesh; use annulus or box for "
+                       "Problem/Geometry = axisymmetric");
+    if (p.mesh.type == "annulus" && !p.axisymmetric)
+      throw InputError(
+        "Mesh/Type = annulus is the axisymmetric r-z mesh; in 3D use quarter annulus");
+    if (p.mesh.type == "box" &&
+        (p.mesh.box_size.size() != p.dim() || p.mesh.box_subdivisions.size() != p.dim()))
+      throw InputError("Mesh/Box size and Box subdivisions need " + std::to_string(p.dim()) +
+                       " values each for this geometry");
+    if (p.mesh.inner_radius >= p.mesh.outer_radius &&
+        (p.mesh.type == "annulus" || p.mesh.type == "quarter annulus"))
+      throw InputError("Mesh: Inner radius must be smaller than Outer radius");
+    if (p.fe.degree_p > p.fe.degree_u)
+      throw InputError("Finite element: Pressure degree must not exceed Displacement degree");
+    return p;
+  }
+
+
+  std::vector<ParameterDescription>
+  parameter_descriptions()
+  {
+    ParameterHandler prm;
+    declare_parameters(prm);
+    return catalog();
+  }
+
+  Parameters
+  read_parameters(ParameterHandler               &prm,
+                  const std::string              &file_or_text,
+                  const bool                      is_text,
+                  const std::vector<std::string> &overrides)
+  {
+    declare_parameters(prm);
+    const std::string where = is_text ? std::string("parameter text") : file_or_text;
+    try
+      {
+        if (is_text)
+          prm.parse_input_from_string(file_or_text, "parameter text");
+        else
+          {
+            std::ifstream in(file_or_text);
+            if (!in)
+              throw InputError("cannot open parameter file '" + file_or_text + "'");
+            prm.parse_input(in, file_or_text);
+          }
+      }
+    catch (const InputError &)
+      {
+        throw;
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(where + ": " + exception_summary(e.what()));
+      }
+
+    for (const std::string &o : overrides)
+      {
+        const auto eq = o.find('=');
+        if (eq == std::string::npos)
+          throw InputError("--set '" + o + "' must read 'Section/Name=value'");
+        const std::vector<std::string> path  = split(o.substr(0, eq), '/');
+        const std::string              value = trim(o.substr(eq + 1));
+        if (path.size() < 2)
+          throw InputError("--set '" + o + "' must name a section and a parameter");
+        try
+          {
+            for (std::size_t i = 0; i + 1 < path.size(); ++i)
+              prm.enter_subsection(path[i]);
+            prm.set(path.back(), value);
+            for (std::size_t i = 0; i + 1 < path.size(); ++i)
+              prm.leave_subsection();
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError("--set '" + o + "': " + exception_summary(e.what()));
+          }
+      }
+    try
+      {
+        return parse_parameters(prm);
+      }
+    catch (const InputError &e)
+      {
+        throw InputError(where + ": " + e.what());
+      }
+  }
+} // namespace thrombosim

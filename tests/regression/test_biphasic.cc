@@ -1,0 +1,504 @@
+// Verification of the finite-strain biphasic solver against independent references:
+// Terzaghi's series, the Mow et al. (1980) ramp-and-relax closed form, an independent fine 1D
+// finite-strain finite-volume solution, the closed-form permeation flux of eq. 16, and the
+// axisymmetric formulation against the 3D one.
+
+#include <thrombosim/problems/analytic.h>
+
+#include "../test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace thrombosim;
+using namespace thrombosim::testing;
+namespace ref = thrombosim::problems;
+
+namespace
+{
+  // E = 1, nu = 0 (mu = 0.5, lambda = 0): H_A = 1 MPa; k = 1e-3: c = 1e-3 mm^2/s, h = 1 mm.
+  // An axisymmetric column of radius 0.25 with u_r = 0 on its mantle is 1D confined
+  // compression; ids: 1 mantle, 2 bottom, 3 top.
+  std::string
+  column(const unsigned int cells, const std::string &extra)
+  {
+    return R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = box
+  set Box size = 0.25, 1
+  set Box subdivisions = 1, )" +
+           std::to_string(cells) + R"(
+end
+subsection Material
+  set Solid volume fraction = 0.2
+  subsection Ground substance
+    set mu = 0.5
+    set lambda = 0
+  end
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 0
+  end
+end
+subsection Output
+  set Probes = bottom: 0 0; mid: 0 0.5; top: 0 1
+  set Boundary reports = 3
+end
+)" + extra;
+  }
+
+  const double column_area = M_PI * 0.25 * 0.25;
+
+  // Terzaghi: step load T on the top, drained top.
+  std::string
+  terzaghi_bc(const double dt0, const double dt_max)
+  {
+    return R"(
+subsection Time
+  set End time = 1000
+  set Initial step = )" +
+           std::to_string(dt0) + R"(
+  set Maximum step = )" +
+           std::to_string(dt_max) + R"(
+  set Growth factor = 1.2
+  set Easy iterations = 10
+  set Must points = 10, 100, 300
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Pressure = 3 1e-3
+  set Fluid pressure = 3 0
+end
+)";
+  }
+
+  /** Max error of p (bottom, mid) in units of T and of the settlement in units of its final
+   *  value, at t = 10, 100, 300, 1000 s. */
+  std::pair<double, double>
+  terzaghi_errors(const RunSummary &s)
+  {
+    const ref::TerzaghiConsolidation exact(1., 1., 1e-3, 1e-3);
+    double                           ep = 0., es = 0.;
+    for (std::size_t r = 0; r < s.probes.rows.size(); ++r)
+      {
+        const double t = s.probes.at(r, "time");
+        for (const double tc : {10., 100., 300., 1000.})
+          if (std::abs(t - tc) < 1e-9)
+            {
+              ep =
+                std::max(ep, std::abs(s.probes.at(r, "bottom_p") - exact.pressure(0., t)) / 1e-3);
+              ep = std::max(ep, std::abs(s.probes.at(r, "mid_p") - exact.pressure(0.5, t)) / 1e-3);
+              es = std::max(es,
+                            std::abs(-s.probes.at(r, "top_uz") - exact.settlement(t)) /
+                              exact.final_settlement());
+            }
+      }
+    return {ep, es};
+  }
+
+  /** Reaction stress history of a column run (MPa, negative in compression). */
+  std::vector<std::pair<double, double>>
+  reaction_history(const RunSummary &s)
+  {
+    std::vector<std::pair<double, double>> h;
+    for (std::size_t r = 0; r < s.boundaries.rows.size(); ++r)
+      h.emplace_back(s.boundaries.at(r, "time"), s.boundaries.at(r, "b3_Fz") / column_area);
+    return h;
+  }
+
+  std::string
+  ramp_case(const double       eps0,
+            const unsigned int cells,
+            const double       dt_max,
+            const std::string &permeability)
+  {
+    std::ostringstream s;
+    s << column(cells, permeability) << R"(
+subsection Time
+  set End time = 1000
+  set Initial step = 0.05
+  set Maximum step = )"
+      << dt_max << R"(
+  set Growth factor = 1.1
+  set Easy iterations = 10
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 100 1
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0; 3 z )"
+      << -eps0 << R"( ramp
+  set Fluid pressure = 3 0
+end
+)";
+    return s.str();
+  }
+
+  /** max_t |a(t) - b(t)| / max_t |b(t)| over the FE output times. */
+  template <typename F>
+  double
+  history_error(const std::vector<std::pair<double, double>> &fe, const F &reference)
+  {
+    double err = 0., scale = 0., t_worst = 0.;
+    for (const auto &[t, v] : fe)
+      {
+        if (t <= 0.)
+          continue;
+        const double r = reference(t);
+        if (std::abs(v - r) > err)
+          t_worst = t;
+        err   = std::max(err, std::abs(v - r));
+        scale = std::max(scale, std::abs(r));
+      }
+    std::cout << "  (largest difference at t = " << t_worst << " s)" << std::endl;
+    return err / scale;
+  }
+
+  /** max_i |fe_i - r_i| / max_i |r_i|, printing where the largest difference is. */
+  double
+  compare(const std::vector<std::pair<double, double>> &fe, const std::vector<double> &r)
+  {
+    double      err = 0., scale = 0.;
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < fe.size(); ++i)
+      {
+        if (std::abs(fe[i].second - r[i]) > err)
+          worst = i;
+        err   = std::max(err, std::abs(fe[i].second - r[i]));
+        scale = std::max(scale, std::abs(r[i]));
+      }
+    std::cout << "  (largest difference at t = " << fe[worst].first << " s: FE " << fe[worst].second
+              << ", reference " << r[worst] << ")" << std::endl;
+    return err / scale;
+  }
+
+  /** The independent 1D finite-strain reference at the FE output times. */
+  std::vector<double>
+  finite_strain_reference(const double               eps0,
+                          const ref::Permeability   &perm,
+                          const std::vector<double> &times)
+  {
+    ref::FiniteStrainConfinedCompression::Parameters p;
+    p.height       = 1.;
+    p.mu           = 0.5;
+    p.lambda       = 0.;
+    p.permeability = perm;
+    p.n_cells      = 400;
+    const ref::FiniteStrainConfinedCompression solver(p);
+    // Graded steps at the start of the ramp and the hold; Richardson in time on top (the
+    // reference's Euler error is ~5e-4 at 2000 steps, its extrapolation ~1e-6).
+    auto run = [&](const unsigned int n) {
+      const std::vector<double> steps = ref::make_time_grid({{100., n}, {1000., n}}, 2.);
+      return solver
+        .run(ref::FiniteStrainConfinedCompression::Control::displacement,
+             ref::ramp_and_hold(eps0, 1., 100.),
+             steps,
+             times,
+             {})
+        .total_stress;
+    };
+    const std::vector<double> a = run(2000), b = run(4000);
+    std::vector<double>       out(times.size());
+    for (std::size_t i = 0; i < times.size(); ++i)
+      out[i] = 2. * b[i] - a[i];
+    return out;
+  }
+} // namespace
+
+// Requirement: Terzaghi consolidation in 3D matches the series solution: pore pressure within
+// 1 % of the load and settlement within 1 % of its final value at t = 10, 100, 300, 1000 s.
+TEST(Terzaghi, ThreeDimensionalColumnWithinOnePercent)
+{
+  const std::string text = read_text(source_dir() + "/examples/terzaghi/terzaghi.prm");
+  const RunSummary  s    = run_text(text, {"Time/End time=1000", "Output/VTU=false"});
+  const auto [ep, es]    = terzaghi_errors(s);
+  std::cout << "3D Terzaghi: max pressure error " << ep << " of T, settlement error " << es
+            << " of final, " << s.steps << " steps" << std::endl;
+  EXPECT_LT(ep, 0.01);
+  EXPECT_LT(es, 0.01);
+}
+
+// Requirement: the Terzaghi error falls under simultaneous mesh and time-step refinement.
+// Backward Euler is first order in time, so two halvings of h and dt should divide the error
+// by about 4; we require a monotone decrease and at least a factor 2 over the two halvings.
+TEST(Terzaghi, ErrorFallsUnderRefinement)
+{
+  const RunSummary coarse = run_text(column(8, terzaghi_bc(1., 20.)));
+  const RunSummary fine   = run_text(column(16, terzaghi_bc(0.5, 10.)));
+  const RunSummary finer  = run_text(column(32, terzaghi_bc(0.25, 5.)));
+  const auto ec = terzaghi_errors(coarse), ef = terzaghi_errors(fine), eff = terzaghi_errors(finer);
+  std::cout << "Terzaghi p error (of T): " << ec.first << " -> " << ef.first << " -> " << eff.first
+            << "; settlement error: " << ec.second << " -> " << ef.second << " -> " << eff.second
+            << std::endl;
+  EXPECT_LT(ef.first, ec.first);
+  EXPECT_LT(eff.first, ef.first);
+  EXPECT_LT(eff.first, 0.5 * ec.first);
+  EXPECT_LT(ef.second, ec.second);
+  EXPECT_LT(eff.second, ef.second);
+  EXPECT_LT(eff.second, 0.5 * ec.second);
+  EXPECT_LT(eff.first, 0.01);
+}
+
+// Requirement: confined ramp-and-relax at 0.1 % amplitude (bp04 set-up) follows the linear
+// Mow et al. closed form for the reaction stress within 1 % of its peak.
+TEST(RampAndRelax, SmallAmplitudeMatchesMow)
+{
+  const RunSummary                     s = run_text(ramp_case(1e-3, 80, 0.5, ""));
+  const ref::LinearDisplacementControl mow(1., 1., 1e-3, ref::ramp_and_hold(1e-3, 1., 100.));
+  const double                         e =
+    history_error(reaction_history(s), [&](const double t) { return mow.reaction_stress(t); });
+  std::cout << "ramp 0.1 %: reaction stress vs Mow, max error " << e << " of peak" << std::endl;
+  EXPECT_LT(e, 0.01);
+}
+
+// Requirement: at the full -10 % (finite strain) the reaction stress matches the independent
+// 1D finite-strain reference within 1 %, while linear theory is measurably off.
+TEST(RampAndRelax, FullAmplitudeMatchesFiniteStrainReference)
+{
+  const RunSummary    s    = run_text(ramp_case(0.1, 80, 0.5, ""));
+  const auto          hist = reaction_history(s);
+  std::vector<double> times;
+  for (const auto &h : hist)
+    times.push_back(h.first);
+  const std::vector<double> r =
+    finite_strain_reference(0.1,
+                            ref::Permeability{ref::PermeabilityLaw::constant, 1e-3, 0.},
+                            times);
+  const double                         err = compare(hist, r), scale = 1.;
+  const ref::LinearDisplacementControl mow(1., 1., 1e-3, ref::ramp_and_hold(0.1, 1., 100.));
+  const double                         linear_gap =
+    history_error(hist, [&](const double t) { return mow.reaction_stress(t); });
+  std::cout << "ramp 10 %: vs 1D finite strain " << err / scale << ", vs linear Mow " << linear_gap
+            << std::endl;
+  EXPECT_LT(err / scale, 0.01);
+  EXPECT_GT(linear_gap, 0.02); // linear theory is a few per cent off at 10 %
+}
+
+// Requirement: confined compression to 30 % strain matches the fine 1D finite-strain solution
+// within 1 %, with constant permeability and with the isochoric law.
+TEST(LargeDeformation, ThirtyPercentConfinedCompression)
+{
+  struct Case
+  {
+    std::string       name, prm;
+    ref::Permeability perm;
+  };
+  const std::vector<Case> cases = {
+    {"constant k", "", {ref::PermeabilityLaw::constant, 1e-3, 0.}},
+    {"isochoric",
+     "subsection Material\n subsection Permeability\n  set Law = isochoric\n  set p0 = 0\n  set p1 = 1e-3\n end\nend\n",
+     {ref::PermeabilityLaw::isochoric, 0., 1e-3}}};
+  for (const Case &c : cases)
+    {
+      const RunSummary    s    = run_text(ramp_case(0.3, 80, 0.5, c.prm));
+      const auto          hist = reaction_history(s);
+      std::vector<double> times;
+      for (const auto &h : hist)
+        times.push_back(h.first);
+      const std::vector<double> r   = finite_strain_reference(0.3, c.perm, times);
+      const double              err = compare(hist, r), scale = 1.;
+      std::cout << "30 % compression, " << c.name << ": max reaction error " << err / scale
+                << " of peak (" << s.steps << " steps, " << s.newton_iterations
+                << " Newton iterations)" << std::endl;
+      EXPECT_LT(err / scale, 0.01) << c.name;
+      EXPECT_EQ(s.failed_steps, 0u);
+    }
+}
+
+// Requirement: Newton converges quadratically on a large-deformation step: once the residual
+// is below 1e-2 of its first value, each iteration at least squares it (up to a factor).
+TEST(LargeDeformation, NewtonConvergesQuadratically)
+{
+  const RunSummary s =
+    run_text(ramp_case(0.3, 10, 5., ""), {"Time/End time=20", "Time/Initial step=5"});
+  ASSERT_FALSE(s.newton.empty());
+  unsigned int checked = 0;
+  for (const NewtonHistory &h : s.newton)
+    for (std::size_t k = 1; k + 1 < h.residual.size(); ++k)
+      {
+        const double rk = h.residual[k][0], rk1 = h.residual[k + 1][0];
+        if (rk < 1e-2 && rk > 1e-6 && rk1 > 1e-14)
+          {
+            ++checked;
+            // Quadratic: log(r_{k+1}) / log(r_k) close to 2; linear convergence would be ~1.
+            EXPECT_GT(std::log(rk1) / std::log(rk), 1.7)
+              << "t = " << h.time << " iteration " << k << ": " << rk << " -> " << rk1;
+          }
+      }
+  std::cout << "quadratic convergence checked on " << checked << " iteration pairs" << std::endl;
+  EXPECT_GT(checked, 2u);
+}
+
+// Requirement: steady permeation through a laterally pre-stretched slab carries the flux of
+// the closed form K = p0 J C^-1 + (p1/J) I (eq. 16), and of K = p0 J C^-1 + p1 J^1/3 I for the
+// isochoric law, to 1e-4 (the pressure drop of 1e-6 MPa perturbs the homogeneous stretch by
+// ~1e-6).
+TEST(LargeDeformation, PrestretchedSlabPermeation)
+{
+  const double ls = 1.2, dp = 1e-6, mu = 0.5, lambda = 0.3, p0 = 0.5e-3, p1 = 1e-3;
+  // lambda_z from sigma_zz = 0: mu (1 - lz^-2) + lambda ln(ls^2 lz) lz^-2 = 0, by bisection.
+  double lo = 0.5, hi = 1.5;
+  for (int i = 0; i < 200; ++i)
+    {
+      const double lz   = 0.5 * (lo + hi);
+      const double f    = mu * (1. - 1. / (lz * lz)) + lambda * std::log(ls * ls * lz) / (lz * lz);
+      (f > 0 ? hi : lo) = lz;
+    }
+  const double lz = 0.5 * (lo + hi);
+  for (const std::string law : {"J^-2 b", "isochoric"})
+    {
+      std::ostringstream prm;
+      prm << R"(
+subsection Mesh
+  set Type = box
+  set Box size = 1, 1, 1
+  set Box subdivisions = 1, 1, 1
+end
+subsection Material
+  subsection Ground substance
+    set mu = )"
+          << mu << R"(
+    set lambda = )"
+          << lambda << R"(
+  end
+  subsection Permeability
+    set Law = )"
+          << law << R"(
+    set p0 = )"
+          << p0 << R"(
+    set p1 = )"
+          << p1 << R"(
+  end
+end
+subsection Time
+  set End time = 100000
+  set Initial step = 0.1
+  set Maximum step = 10000
+  set Growth factor = 2
+  set Easy iterations = 10
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 1 1
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x )"
+          << ls - 1 << R"( ramp; 3 y )" << ls - 1 << R"( ramp
+  set Fluid pressure = 4 )"
+          << dp << R"( ramp; 5 0
+end
+subsection Output
+  set Probes = c: 0.5 0.5 0.5
+  set Boundary reports = 5
+end
+)";
+      const RunSummary        s    = run_text(prm.str());
+      const std::size_t       last = s.boundaries.rows.size() - 1;
+      const double            Q    = s.boundaries.at(last, "b5_Q");
+      const double            J    = s.probes.at(last, "c_J");
+      const ref::Permeability perm{law == "isochoric" ? ref::PermeabilityLaw::isochoric :
+                                                        ref::PermeabilityLaw::as_printed,
+                                   p0,
+                                   p1};
+      const double Q_exact = ref::steady_permeation_flux(perm, ls, lz, dp, 1.); // per unit area
+      std::cout << law << ": flux " << Q << " vs closed form " << Q_exact << " (rel "
+                << (Q - Q_exact) / Q_exact << "), lambda_z " << J / (ls * ls) << " vs " << lz
+                << std::endl;
+      EXPECT_NEAR(J / (ls * ls), lz, 1e-5);
+      EXPECT_NEAR(Q / Q_exact, 1., 1e-4) << law;
+    }
+}
+
+// Requirement: the axisymmetric formulation and the 3D one agree to discretisation error on a
+// pressurised thick-walled cylinder (plane strain, free draining inner and outer surfaces),
+// during consolidation and at steady state.
+TEST(Axisymmetric, AgreesWithThreeDimensionalCylinder)
+{
+  const std::string  common = R"(
+subsection Material
+  subsection Ground substance
+    set mu = 0.5
+    set lambda = 0.5
+  end
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 0
+  end
+end
+subsection Mesh
+  set Inner radius = 0.5
+  set Outer radius = 1
+  set Length = 0.25
+  set Radial cells = 4
+  set Axial cells = 1
+end
+subsection Time
+  set End time = 400
+  set Initial step = 1
+  set Maximum step = 20
+  set Growth factor = 1.3
+  set Easy iterations = 10
+  set Must points = 20
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 5 1
+end
+)";
+  const RunSummary   axi    = run_text(common + R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = annulus
+end
+subsection Boundary conditions
+  set Displacement = 2 z 0; 3 z 0
+  set Pressure = 0 0.02 ramp
+  set Fluid pressure = 0 0; 1 0
+end
+subsection Output
+  set Probes = in: 0.50001 0.125; mid: 0.75 0.125
+end
+)");
+  const double       c45    = std::sqrt(0.5);
+  std::ostringstream probes;
+  probes << "set Probes = in: " << 0.50001 * c45 << " " << 0.50001 * c45
+         << " 0.125; mid: " << 0.75 * c45 << " " << 0.75 * c45 << " 0.125";
+  const RunSummary d3 = run_text(common + R"(
+subsection Mesh
+  set Type = quarter annulus
+end
+subsection Boundary conditions
+  set Displacement = 2 x 0; 3 y 0; 4 z 0; 5 z 0
+  set Pressure = 0 0.02 ramp
+  set Fluid pressure = 0 0; 1 0
+end
+subsection Output
+  )" + probes.str() + R"(
+end
+)");
+  ASSERT_EQ(axi.probes.rows.size(), d3.probes.rows.size());
+  double max_err_u = 0., max_u = 0., max_err_p = 0., max_p = 0.;
+  for (std::size_t r = 1; r < axi.probes.rows.size(); ++r)
+    {
+      ASSERT_NEAR(axi.probes.at(r, "time"), d3.probes.at(r, "time"), 1e-9);
+      for (const std::string pt : {"in", "mid"})
+        {
+          const double ur3 = std::hypot(d3.probes.at(r, pt + "_ux"), d3.probes.at(r, pt + "_uy"));
+          max_err_u        = std::max(max_err_u, std::abs(axi.probes.at(r, pt + "_ur") - ur3));
+          max_u            = std::max(max_u, std::abs(ur3));
+          max_err_p =
+            std::max(max_err_p, std::abs(axi.probes.at(r, pt + "_p") - d3.probes.at(r, pt + "_p")));
+          max_p = std::max(max_p, std::abs(d3.probes.at(r, pt + "_p")));
+        }
+    }
+  std::cout << "axisymmetric vs 3D: radial displacement " << max_err_u / max_u
+            << " of max, pressure " << max_err_p / max_p << " of max" << std::endl;
+  EXPECT_GT(max_p, 1e-4); // the test must see a transient, not only the drained state
+  EXPECT_LT(max_err_u / max_u, 0.01);
+  EXPECT_LT(max_err_p / max_p, 0.02);
+}

@@ -1,0 +1,390 @@
+// The command line: bad input gives one clear message and a non-zero exit; Gmsh meshes are
+// read with their boundary ids; two MPI ranks give the answer of one.
+
+#include "../test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace thrombosim::testing;
+namespace fs = std::filesystem;
+
+namespace
+{
+  struct Result
+  {
+    int         status = 0;
+    std::string err;
+  };
+
+  fs::path
+  scratch(const std::string &name)
+  {
+    const fs::path d = fs::temp_directory_path() / ("thrombosim-test-" + name);
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }
+
+  Result
+  run_cli(const std::string &args, const fs::path &dir, const std::string &prefix = "")
+  {
+    const std::string err = (dir / "stderr.txt").string();
+    const std::string cmd =
+      prefix + binary() + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " + err;
+    const int rc = std::system(cmd.c_str());
+    Result    r;
+    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.err    = read_text(err);
+    return r;
+  }
+
+  void
+  write(const fs::path &p, const std::string &text)
+  {
+    std::ofstream(p) << text;
+  }
+
+  const char *small_case = R"(
+subsection Mesh
+  set Type = box
+  set Box size = 1, 1, 1
+  set Box subdivisions = 1, 1, 2
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.5
+    set lambda = 0.2
+  end
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 0
+  end
+end
+subsection Time
+  set End time = 2
+  set Initial step = 0.5
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 1 x 0; 2 y 0; 3 y 0; 4 z 0
+  set Pressure = 5 1e-3
+  set Fluid pressure = 5 0
+end
+)";
+
+  unsigned int
+  count_lines(const std::string &s)
+  {
+    unsigned int n = 0;
+    for (const char c : s)
+      n += c == '\n';
+    return n;
+  }
+
+  /** Asserts a failed run with exactly one message line that contains every word given. */
+  void
+  expect_one_clear_error(const Result &r, const std::vector<std::string> &words)
+  {
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
+    for (const auto &w : words)
+      EXPECT_NE(r.err.find(w), std::string::npos) << "missing '" << w << "' in: " << r.err;
+  }
+} // namespace
+
+// Requirement: an unknown parameter is named, with the file and line, and the run fails.
+TEST(BadInput, UnknownParameter)
+{
+  const fs::path d = scratch("unknown");
+  write(d / "case.prm", std::string(small_case) + "subsection Time\n  set Ends time = 3\nend\n");
+  expect_one_clear_error(run_cli("run " + (d / "case.prm").string(), d), {"Ends time", "case.prm"});
+}
+
+// Requirement: a value out of range names the parameter, the value and what is allowed.
+TEST(BadInput, OutOfRangeValue)
+{
+  const fs::path d = scratch("range");
+  write(d / "case.prm",
+        std::string(small_case) + "subsection Material\n  set Solid volume fraction = 1.5\nend\n");
+  expect_one_clear_error(run_cli("run " + (d / "case.prm").string(), d),
+                         {"Solid volume fraction", "1.5"});
+  // The same through --set.
+  write(d / "ok.prm", small_case);
+  expect_one_clear_error(
+    run_cli("run " + (d / "ok.prm").string() + " --set \"Material/Ground substance/mu=-1\"", d),
+    {"mu", "-1"});
+}
+
+// Requirement: a missing parameter file and a missing mesh file are reported by name.
+TEST(BadInput, MissingFiles)
+{
+  const fs::path d = scratch("missing");
+  expect_one_clear_error(run_cli("run " + (d / "nothere.prm").string(), d), {"nothere.prm"});
+  write(d / "case.prm",
+        std::string(small_case) +
+          "subsection Mesh\n  set Type = gmsh\n  set File = /no/such/mesh.msh\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "case.prm").string(), d), {"/no/such/mesh.msh"});
+}
+
+// Requirement: a malformed mesh file is reported, naming the file.
+TEST(BadInput, MalformedMesh)
+{
+  const fs::path d = scratch("malformed");
+  write(d / "bad.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0\n");
+  write(d / "case.prm",
+        std::string(small_case) + "subsection Mesh\n  set Type = gmsh\n  set File = " +
+          (d / "bad.msh").string() + "\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "case.prm").string(), d), {"bad.msh"});
+}
+
+// Requirement: a boundary condition on a boundary id the mesh does not have is named.
+TEST(BadInput, MissingBoundary)
+{
+  const fs::path d = scratch("boundary");
+  write(d / "case.prm",
+        std::string(small_case) +
+          "subsection Boundary conditions\n  set Fluid pressure = 9 0\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "case.prm").string(), d),
+                         {"Fluid pressure", "boundary id 9"});
+}
+
+// Requirement: malformed list entries and unknown load curves are reported.
+TEST(BadInput, MalformedEntries)
+{
+  const fs::path d = scratch("entries");
+  write(d / "a.prm",
+        std::string(small_case) +
+          "subsection Boundary conditions\n  set Displacement = 0 w 0\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "a.prm").string(), d), {"component 'w'"});
+  write(d / "b.prm",
+        std::string(small_case) +
+          "subsection Boundary conditions\n  set Pressure = 5 1 nocurve\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "b.prm").string(), d), {"nocurve"});
+}
+
+// Requirement: `thrombosim parameters` lists every parameter with default, pattern and help;
+// `check` accepts a valid file; a run writes its parameters, a log, probes and a PVD series.
+TEST(CommandLine, ParametersCheckAndOutputs)
+{
+  const fs::path d = scratch("cli");
+  Result         p = run_cli("parameters", d);
+  EXPECT_EQ(p.status, 0);
+  const std::string ref = read_text((d / "stdout.txt").string());
+  for (const std::string w : {"Solid volume fraction", "Permeability", "Must points", "[MPa]"})
+    EXPECT_NE(ref.find(w), std::string::npos) << w;
+  write(d / "case.prm",
+        std::string(small_case) +
+          "subsection Output\n  set Probes = top: 0.5 0.5 1\n  set Boundary reports = 4\nend\n");
+  EXPECT_EQ(run_cli("check " + (d / "case.prm").string(), d).status, 0);
+  const Result r = run_cli("run " + (d / "case.prm").string() + " -o " + (d / "out").string(), d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const std::string f : {"parameters.prm",
+                              "log.txt",
+                              "probes.csv",
+                              "boundaries.csv",
+                              "solution.pvd",
+                              "solution-00000.pvtu",
+                              "solution-00000.0000.vtu"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  // Every record of the PVD series names a file that exists, and there is more than one.
+  const std::string pvd     = read_text((d / "out" / "solution.pvd").string());
+  unsigned int      records = 0;
+  for (std::size_t pos = pvd.find("file=\""); pos != std::string::npos;
+       pos             = pvd.find("file=\"", pos + 1))
+    {
+                  const std::size_t b = pos + 6, e = pvd.find('"', b);
+                  EXPECT_TRUE(fs::exists(d / "out" / pvd.substr(b, e - b))) << pvd.substr(b, e - b);
+                  ++records;
+    }
+  EXPECT_GE(records, 2u);
+  // No partial file is left behind: everything was renamed into place.
+  for (const auto &e : fs::directory_iterator(d / "out"))
+    EXPECT_EQ(e.path().extension(),
+              e.path().extension() == ".tmp" ? ".none" : e.path().extension());
+  // The bottom reaction balances the applied load: F_z = -p A = -1e-3 N (equilibrium).
+  const std::string  csv = read_text((d / "out" / "boundaries.csv").string());
+  std::istringstream in(csv);
+  std::string        line, last;
+  while (std::getline(in, line))
+    if (!line.empty())
+      last = line;
+  std::vector<double> v;
+  std::stringstream   ls(last);
+  for (std::string cell; std::getline(ls, cell, ',');)
+    v.push_back(std::stod(cell));
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_NEAR(v[3], 1e-3, 1e-12); // b4_Fz: the support pushes up with the applied p A = 1e-3 N
+                                  // (laterally confined, so the loaded area stays 1 mm^2)
+}
+
+// Requirement: a Gmsh mesh is read with its physical tags as boundary ids, and gives the same
+// answer as the identical built-in mesh.
+TEST(CommandLine, GmshMeshMatchesBuiltIn)
+{
+  const fs::path d = scratch("gmsh");
+  // The axisymmetric column [0, 0.25] x [0, 1] as 1 x 2 quads; tags 1 mantle, 2 bottom, 3 top.
+  write(d / "column.msh", R"($MeshFormat
+2.2 0 8
+$EndMeshFormat
+$Nodes
+6
+1 0 0 0
+2 0.25 0 0
+3 0.25 0.5 0
+4 0 0.5 0
+5 0.25 1 0
+6 0 1 0
+$EndNodes
+$Elements
+7
+1 1 2 2 1 1 2
+2 1 2 3 3 5 6
+3 1 2 1 4 2 3
+4 1 2 1 5 3 5
+5 1 2 0 6 4 1
+6 3 2 7 1 1 2 3 4
+7 3 2 7 1 4 3 5 6
+$EndElements
+)");
+  const std::string common = R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.5
+    set lambda = 0
+  end
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 0
+  end
+end
+subsection Time
+  set End time = 20
+  set Initial step = 1
+  set Maximum step = 5
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Pressure = 3 1e-3
+  set Fluid pressure = 3 0
+end
+subsection Output
+  set Probes = top: 0.1 1
+end
+)";
+  const auto        gmsh   = run_text(common + "subsection Mesh\n  set Type = gmsh\n  set File = " +
+                             (d / "column.msh").string() + "\nend\n");
+  const auto box = run_text(common + "subsection Mesh\n  set Type = box\n  set Box size = 0.25, 1\n"
+                                     "  set Box subdivisions = 1, 2\nend\n");
+  ASSERT_EQ(gmsh.probes.rows.size(), box.probes.rows.size());
+  const std::size_t last = box.probes.rows.size() - 1;
+  EXPECT_LT(box.probes.at(last, "top_uz"), -1e-5); // the load did compress the column
+  EXPECT_NEAR(gmsh.probes.at(last, "top_uz"), box.probes.at(last, "top_uz"), 1e-12);
+  EXPECT_NEAR(gmsh.probes.at(last, "top_p"), box.probes.at(last, "top_p"), 1e-12);
+}
+
+// Requirement: two MPI ranks give the one-rank answer to solver tolerance (1e-9 relative to
+// each column's magnitude; the direct solver's round-off depends on the dof numbering).
+TEST(Parallel, TwoRanksMatchOne)
+{
+  const fs::path d = scratch("mpi");
+  write(d / "case.prm", R"(
+subsection Mesh
+  set Type = box
+  set Box size = 1, 1, 1
+  set Box subdivisions = 2, 2, 3
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.5
+    set lambda = 0.3
+  end
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 2e-3
+  end
+end
+subsection Time
+  set End time = 20
+  set Initial step = 2
+  set Maximum step = 5
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 10 1
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x 0.1 ramp
+  set Pressure = 5 0.01 ramp
+  set Fluid pressure = 5 0; 3 0
+end
+subsection Output
+  set Probes = a: 0.3 0.4 0.9; b: 0.9 0.1 0.2
+  set Boundary reports = 1, 4, 5
+  set VTU = false
+end
+)");
+  // This test process has initialised MPI itself, and its environment would make a child
+  // mpirun believe it is one of its ranks: start both runs from a clean environment.
+  // OpenMPI refuses root unless told (CI runs as root).
+  const char       *path  = std::getenv("PATH");
+  const std::string clean = std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
+                            " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                            " OMPI_MCA_rmaps_base_oversubscribe=1 ";
+  const Result one =
+    run_cli("run " + (d / "case.prm").string() + " -o " + (d / "np1").string(), d, clean);
+  ASSERT_EQ(one.status, 0) << one.err;
+  const Result two = run_cli("run " + (d / "case.prm").string() + " -o " + (d / "np2").string(),
+                             d,
+                             clean + "mpirun -np 2 ");
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_NE(read_text((d / "np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
+  for (const std::string f : {"probes.csv", "boundaries.csv"})
+    {
+      auto parse = [](const std::string &text) {
+        std::vector<std::vector<double>> rows;
+        std::istringstream               in(text);
+        std::string                      line;
+        std::getline(in, line); // header
+        while (std::getline(in, line))
+          {
+            std::vector<double> r;
+            std::stringstream   ls(line);
+            for (std::string c; std::getline(ls, c, ',');)
+              r.push_back(std::stod(c));
+            rows.push_back(r);
+          }
+        return rows;
+      };
+      const auto a = parse(read_text((d / "np1" / f).string()));
+      const auto b = parse(read_text((d / "np2" / f).string()));
+      ASSERT_EQ(a.size(), b.size()) << f;
+      ASSERT_GT(a.size(), 3u);
+      // Per column, floored at 1e-6 of the table's largest value: a column that is zero up to
+      // round-off (a reaction on a free direction) has no relative precision of its own.
+      std::vector<double> scale(a[0].size(), 0.);
+      double              overall = 0.;
+      for (const auto &r : a)
+        for (std::size_t c = 1; c < r.size(); ++c)
+          {
+            scale[c] = std::max(scale[c], std::abs(r[c]));
+            overall  = std::max(overall, std::abs(r[c]));
+          }
+      for (double &sc : scale)
+        sc = std::max(sc, 1e-6 * overall);
+      double worst = 0.;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t c = 0; c < a[i].size(); ++c)
+          if (scale[c] > 1e-30)
+            worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale[c]);
+      std::cout << f << ": largest np=1 vs np=2 difference " << worst << " of column scale"
+                << std::endl;
+      EXPECT_LT(worst, 1e-9) << f;
+    }
+}

@@ -1,0 +1,66 @@
+#pragma once
+
+// Helpers shared by the tests: run a case given as parameter text, read files.
+
+#include <thrombosim/thrombosim.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace thrombosim::testing
+{
+  inline std::string
+  source_dir()
+  {
+    const char *s = std::getenv("THROMBOSIM_SOURCE");
+    return s ? s : THROMBOSIM_SOURCE_DIR;
+  }
+
+  inline std::string
+  binary()
+  {
+    const char *s = std::getenv("THROMBOSIM_BIN");
+    return s ? s : THROMBOSIM_BINARY;
+  }
+
+  inline std::string
+  read_text(const std::string &path)
+  {
+    std::ifstream in(path);
+    if (!in)
+      throw std::runtime_error("cannot read " + path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  inline RunSummary
+  run_text(const std::string &text, const std::vector<std::string> &overrides = {})
+  {
+    RunOptions o;
+    o.input     = text;
+    o.is_text   = true;
+    o.overrides = overrides;
+    o.overrides.push_back("Output/Directory=");
+    o.quiet = true;
+    return run(o);
+  }
+
+  inline double
+  jacobian_error_text(const std::string              &text,
+                      const std::vector<std::string> &overrides,
+                      const unsigned int              steps,
+                      const double                    perturbation)
+  {
+    RunOptions o;
+    o.input     = text;
+    o.is_text   = true;
+    o.overrides = overrides;
+    o.quiet     = true;
+    return jacobian_error(o, steps, perturbation);
+  }
+} // namespace thrombosim::testing

@@ -1,0 +1,62 @@
+// Unit tests of the base layer: load curves, time stepping, list parsing.
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/load_curve.h>
+#include <thrombosim/base/time_stepper.h>
+
+#include <gtest/gtest.h>
+
+using namespace thrombosim;
+
+// Requirement: load curves interpolate linearly and hold their end values (exact arithmetic).
+TEST(LoadCurve, InterpolatesAndHolds)
+{
+  LoadCurveRegistry r;
+  r.parse("ramp: 0 0, 100 1; pulse: 0 0, 1 2, 2 0");
+  EXPECT_DOUBLE_EQ(r.get("ramp").value(50.), 0.5);
+  EXPECT_DOUBLE_EQ(r.get("ramp").value(1e4), 1.);
+  EXPECT_DOUBLE_EQ(r.get("ramp").value(-1.), 0.);
+  EXPECT_DOUBLE_EQ(r.get("pulse").value(1.5), 1.);
+  EXPECT_DOUBLE_EQ(r.get("").value(3.), 1.);
+  EXPECT_THROW(r.get("missing"), InputError);
+  LoadCurveRegistry bad;
+  EXPECT_THROW(bad.parse("x: 0 0, 0 1"), InputError);
+  EXPECT_THROW(bad.parse("y 0 0"), InputError);
+  EXPECT_THROW(bad.parse("z: 0 a"), InputError);
+}
+
+// Requirement: the stepper hits every must-point exactly, grows on easy steps, cuts on failure.
+TEST(TimeStepper, MustPointsGrowthCutback)
+{
+  TimeStepper::Settings s;
+  s.end_time     = 10.;
+  s.initial_step = 0.3;
+  s.min_step     = 0.01;
+  s.max_step     = 2.;
+  s.growth       = 2.;
+  s.must_points  = {1., 7.};
+  TimeStepper         ts(s);
+  std::vector<double> times;
+  bool                failed_once = false;
+  while (!ts.finished())
+    {
+      if (!failed_once && ts.time() > 2.)
+        {
+          const double before = ts.next_step();
+          ASSERT_TRUE(ts.reject());
+          EXPECT_LT(ts.next_step(), before);
+          failed_once = true;
+        }
+      ts.accept(1);
+      times.push_back(ts.time());
+    }
+  EXPECT_NE(std::find(times.begin(), times.end(), 1.), times.end());
+  EXPECT_NE(std::find(times.begin(), times.end(), 7.), times.end());
+  EXPECT_EQ(times.back(), 10.);
+  for (std::size_t i = 1; i < times.size(); ++i)
+    EXPECT_LE(times[i] - times[i - 1], 2. + 1e-12);
+  // A step that cannot be cut below the minimum reports failure.
+  TimeStepper::Settings tight = s;
+  tight.initial_step = tight.min_step = 0.01;
+  TimeStepper t2(tight);
+  EXPECT_FALSE(t2.reject());
+}
