@@ -42,6 +42,7 @@ namespace thrombosim
   {
     unsigned long              n_dofs            = 0;
     unsigned long              n_cells           = 0;
+    double                     reference_volume  = 0.; // mm^3 (axisymmetric: whole body)
     unsigned int               steps             = 0;
     unsigned int               failed_steps      = 0;
     unsigned int               newton_iterations = 0;

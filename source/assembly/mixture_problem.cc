@@ -167,6 +167,13 @@ namespace thrombosim
     double
     jacobian_error(const unsigned int steps, const double perturbation);
 
+    /** Mesh and dof counts after setup(). */
+    const RunSummary &
+    setup_summary() const
+    {
+      return summary;
+    }
+
   private:
     using Vector = TrilinosWrappers::MPI::Vector;
 
@@ -376,7 +383,7 @@ namespace thrombosim
                       id = 0;
                     cell->face(f)->set_boundary_id(id);
                     if (id == 0 || id == 1)
-                      cell->face(f)->set_manifold_id(1);
+                      cell->face(f)->set_all_manifold_ids(1); // edges too
                   }
             coarse.set_manifold(1, CylindricalManifold<dim>(2));
           }
@@ -488,6 +495,19 @@ namespace thrombosim
     jacobian.reinit(owned, owned, dsp, mpi);
 
     setup_history();
+    {
+      hp::FEValues<dim> fv(mapping, fe, quadrature, update_quadrature_points | update_JxW_values);
+      double            volume = 0.;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fv.reinit(cell);
+            const auto &v = fv.get_present_fe_values();
+            for (unsigned int q = 0; q < v.n_quadrature_points; ++q)
+              volume += v.JxW(q) * weight(v.quadrature_point(q));
+          }
+      summary.reference_volume = Utilities::MPI::sum(volume, mpi);
+    }
     summary.n_dofs  = dof_handler.n_dofs();
     summary.n_cells = tria.n_global_active_cells();
   }
@@ -1363,7 +1383,8 @@ namespace thrombosim
       }
     log_line("thrombosim: " + std::string(axisymmetric ? "axisymmetric" : "3d") + ", " +
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
-             " dofs, " + std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s)");
+             " dofs, volume " + fmt(summary.reference_volume) + " mm^3, " +
+             std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s)");
 
     TimeStepper::Settings ts;
     ts.start_time           = 0.;
@@ -1553,13 +1574,13 @@ namespace thrombosim
         MixtureProblem<2> problem(par, options.quiet, text);
         problem.setup();
         if (options.check_only)
-          return RunSummary();
+          return problem.setup_summary();
         return problem.run();
       }
     MixtureProblem<3> problem(par, options.quiet, text);
     problem.setup();
     if (options.check_only)
-      return RunSummary();
+      return problem.setup_summary();
     return problem.run();
   }
 

@@ -388,3 +388,79 @@ end
       EXPECT_LT(worst, 1e-9) << f;
     }
 }
+
+// Requirement: the built-in meshes have the volume of their geometry: exact for the box and
+// the axisymmetric annulus (2 pi r weighting), within the chord error of straight-sided cells
+// for the 3D quarter annulus and quarter cylinder (8 segments per quarter: (1 - sin x / x) with
+// x = pi/16 is 6.4e-3, at two refinements 4.0e-4).
+TEST(Meshes, VolumesOfBuiltInGeometries)
+{
+  auto volume = [](const std::string &prm) {
+    thrombosim::RunOptions o;
+    o.input      = prm;
+    o.is_text    = true;
+    o.check_only = true;
+    o.quiet      = true;
+    o.overrides  = {"Output/Directory="};
+    return thrombosim::run(o).reference_volume;
+  };
+  EXPECT_NEAR(volume("subsection Mesh\n set Box size = 1, 2, 3\n set Box subdivisions = 1, 2, "
+                     "3\nend\n"),
+              6.,
+              1e-12);
+  EXPECT_NEAR(volume("subsection Problem\n set Geometry = axisymmetric\nend\nsubsection Mesh\n set "
+                     "Type = annulus\n set Inner radius = 0.5\n set Outer radius = 1\n set Length "
+                     "= 2\nend\n"),
+              M_PI * (1. - 0.25) * 2.,
+              1e-12);
+  const double quarter_ring = M_PI * (1. - 0.25) * 2. / 4.;
+  const double v_ring       = volume("subsection Mesh\n set Type = quarter annulus\n set Inner "
+                                     "radius = 0.5\n set Outer radius = 1\n set Length = 2\nend\n");
+  EXPECT_LT(v_ring, quarter_ring);
+  EXPECT_NEAR(v_ring / quarter_ring, 1., 7e-3);
+  const double quarter_disc = M_PI * 2. / 4.;
+  const double v_cyl = volume("subsection Mesh\n set Type = quarter cylinder\n set Outer radius = "
+                              "1\n set Length = 2\n set Global refinements = 2\nend\n");
+  EXPECT_NEAR(v_cyl / quarter_disc, 1., 2e-3);
+}
+
+// Requirement: the iterative linear solver (GMRES + ILU) gives the direct solver's answer to
+// its tolerance.
+TEST(LinearSolver, IterativeMatchesDirect)
+{
+  const std::string prm    = R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Box size = 0.25, 1
+  set Box subdivisions = 1, 8
+end
+subsection Material
+  subsection Permeability
+    set p0 = 1e-3
+    set p1 = 0
+  end
+end
+subsection Time
+  set End time = 20
+  set Initial step = 1
+  set Maximum step = 5
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Pressure = 3 1e-4
+  set Fluid pressure = 3 0
+end
+subsection Output
+  set Probes = top: 0.1 1; bottom: 0.1 0
+end
+)";
+  const auto        direct = run_text(prm);
+  const auto        iterative =
+    run_text(prm, {"Linear solver/Type=iterative", "Linear solver/Tolerance=1e-12"});
+  const std::size_t last = direct.probes.rows.size() - 1;
+  ASSERT_EQ(iterative.probes.rows.size(), direct.probes.rows.size());
+  EXPECT_NEAR(iterative.probes.at(last, "top_uz") / direct.probes.at(last, "top_uz"), 1., 1e-8);
+  EXPECT_NEAR(iterative.probes.at(last, "bottom_p") / direct.probes.at(last, "bottom_p"), 1., 1e-8);
+}
