@@ -59,6 +59,7 @@ thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fi
 target_compile_definitions(test_materials PRIVATE
   THROMBOSIM_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 thrombosim_test(test_regression tests/regression/test_biphasic.cc)
+thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
 thrombosim_test(test_cli tests/regression/test_cli.cc)
 
@@ -70,3 +71,4 @@ add_executable(bench_consolidation bench/bench_consolidation.cc)
 target_link_libraries(bench_consolidation thrombosim_lib)
 target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_consolidation)
+add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:thrombosim>)

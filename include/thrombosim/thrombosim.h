@@ -47,8 +47,9 @@ namespace thrombosim
     unsigned int               failed_steps      = 0;
     unsigned int               newton_iterations = 0;
     double                     wall_seconds      = 0.;
-    Table                      probes;     // time, <probe>_u<c>, <probe>_p, <probe>_J
-    Table                      boundaries; // time, b<id>_F<c>, b<id>_Q
+    Table                      probes;     // time, <probe>_u<c>, _p, _J, _<solute>, _<solute>_dzz
+    Table                      boundaries; // time, b<id>_F<c>, b<id>_Q, b<id>_<solute>_Q
+    Table                      amounts;    // time, fluid_volume, <solute> (total amounts)
     std::vector<NewtonHistory> newton;
   };
 

@@ -17,6 +17,7 @@
  */
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
@@ -27,10 +28,12 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/differentiation/ad.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_nothing.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
@@ -53,7 +56,6 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
-#include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <thrombosim/base/exceptions.h>
@@ -64,6 +66,7 @@
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/neo_hookean.h>
 #include <thrombosim/materials/permeability.h>
+#include <thrombosim/physics/mixture_point.h>
 #include <thrombosim/thrombosim.h>
 
 #include <algorithm>
@@ -83,15 +86,51 @@ namespace thrombosim
 
   namespace
   {
-    constexpr unsigned int n_fields              = 2; // u, p-tilde (solutes: next issue)
-    const char *const      field_names[n_fields] = {"u", "p"};
+    // Forward AD numbers: fixed storage (no heap traffic in the quadrature loop) while the point
+    // inputs fit, dynamic beyond that (more than four solutes).
+    constexpr unsigned int max_static_inputs = 32;
+    using ADStatic                           = Sacado::Fad::SLFad<double, max_static_inputs>;
+    using ADDynamic                          = Sacado::Fad::DFad<double>;
+
+    template <typename AD>
+    void
+    point_derivatives(const physics::MixtureTransport &transport,
+                      const std::vector<double>       &x,
+                      const double                     phi_s,
+                      std::vector<double>             &out,
+                      std::vector<double>             &D)
+    {
+      const unsigned int nx = x.size(), no = out.size();
+      std::vector<AD>    xa(nx), oa(no);
+      for (unsigned int i = 0; i < nx; ++i)
+        xa[i] = AD(nx, i, x[i]);
+      physics::evaluate_mixture_point(transport, xa, phi_s, oa);
+      D.resize(no * nx);
+      for (unsigned int o = 0; o < no; ++o)
+        {
+          out[o] = oa[o].val();
+          for (unsigned int i = 0; i < nx; ++i)
+            D[o * nx + i] = oa[o].dx(i);
+        }
+    }
 
     /** Quadrature-point history: the converged state of the last step. */
     struct PointHistory
     {
-      double J_n     = 1.;
-      double phi_s_n = 0.;
-      double phi_s   = 0.;
+      double              J_n     = 1.;
+      double              phi_s_n = 0.;
+      double              phi_s   = 0.;
+      std::vector<double> storage_n; // (J - phi_s) and (J - phi_s) c_i at t_n
+    };
+
+    /** The point inputs, outputs and their derivatives D = d out / d x (row-major). */
+    struct PointEvaluation
+    {
+      Tensor<2, 3>          F;
+      double                J = 1.;
+      SymmetricTensor<2, 3> S;
+      SymmetricTensor<4, 3> CC;
+      std::vector<double>   x, out, D;
     };
 
     /** The 3x3 gradient of a dim-vector field, with the hoop term u_r/R in axisymmetry. */
@@ -121,20 +160,6 @@ namespace thrombosim
       return r;
     }
 
-    /** Everything the weak form needs at one quadrature point. */
-    struct PointState
-    {
-      Tensor<2, 3>          F, F_inv, F_inv_T;
-      SymmetricTensor<2, 3> C_inv;
-      double                J = 1.;
-      double                p = 0.;
-      Tensor<1, 3>          grad_p;
-      SymmetricTensor<2, 3> S;
-      SymmetricTensor<4, 3> CC;
-      Tensor<2, 3>          P;
-      SymmetricTensor<2, 3> K;
-      Tensor<1, 3>          K_grad_p, C_inv_grad_p;
-    };
 
     /** Time-integrated flow and forces of one boundary, per step. */
     struct BoundaryReport
@@ -195,6 +220,13 @@ namespace thrombosim
 
     materials::NeoHookean            ground;
     materials::StrainDependentTensor permeability;
+    materials::NeoHookean            wall;
+    std::set<types::material_id>     solid_ids;
+    std::vector<types::material_id>  mixture_ids; // every material id of mixture cells
+    physics::MixtureTransport        transport;
+    const unsigned int               n_solutes;
+    const unsigned int               n_fields; // u, p-tilde, one per solute
+    std::vector<std::string>         field_names;
 
     AffineConstraints<double>                 constraints; // current Newton constraints
     std::map<types::global_dof_index, double> dirichlet_targets;
@@ -204,10 +236,11 @@ namespace thrombosim
 
     CellDataStorage<typename Triangulation<dim>::cell_iterator, PointHistory> history;
 
-    double                                      time = 0., dt = 1.;
-    std::array<double, n_fields>                solution_scale{}; // largest field norms of the run
-    std::ofstream                               log;
-    RunSummary                                  summary;
+    double              time = 0., dt = 1.;
+    std::vector<double> solution_scale; // largest field norms of the run
+    std::vector<double> residual_run;   // largest first residuals of the run, per field
+    std::ofstream       log;
+    RunSummary          summary;
     std::vector<std::pair<double, std::string>> pvd_records;
 
     void
@@ -220,20 +253,35 @@ namespace thrombosim
     compute_dirichlet_targets(const double t);
     void
     make_constraints(const bool homogeneous);
-    PointState
-    point_state(const Tensor<2, dim> &grad_u,
-                const Tensor<1, dim> &u,
-                const double          p,
-                const Tensor<1, dim> &grad_p,
-                const double          R,
-                const double          phi_s) const;
+    void
+    evaluate_point(const dealii::Vector<double>      &values,
+                   const std::vector<Tensor<1, dim>> &gradients,
+                   const double                       R,
+                   const double                       phi_s,
+                   const bool                         derivatives,
+                   PointEvaluation                   &e,
+                   const bool                         solid = false) const;
+    bool
+    is_solid(const typename DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      return cell->active_fe_index() == 1;
+    }
+    unsigned int
+    field_of_component(const unsigned int c) const
+    {
+      return c < dim ? 0 : c - dim + 1;
+    }
+    unsigned int
+    solute_index(const std::string &name) const;
+    double
+    bath_concentration(const unsigned int k, const types::boundary_id b, const double t) const;
     void
     assemble(const bool    with_matrix,
              const Vector &state,
              Vector       &residual,
              const bool    apply_constraints);
     void
-    field_norms(const Vector &v, std::array<double, n_fields> &norms) const;
+    field_norms(const Vector &v, std::vector<double> &norms) const;
     void
     solve_linear();
     unsigned int
@@ -275,10 +323,36 @@ namespace thrombosim
     , permeability(par_in.material.p0,
                    par_in.material.p1,
                    par_in.material.permeability_law == "isochoric")
+    , wall(par_in.solid_region.mu, par_in.solid_region.lambda)
+    , solid_ids(par_in.mesh.solid_regions.begin(), par_in.mesh.solid_regions.end())
+    , n_solutes(par_in.solutes.list.size())
+    , n_fields(2 + par_in.solutes.list.size())
   {
+    transport.p0          = par.material.p0;
+    transport.p1          = par.material.p1;
+    transport.m           = par.material.permeability_law == "isochoric" ? 1. / 3. : -1.;
+    transport.R_theta     = par.solutes.gas_constant * par.solutes.temperature;
+    transport.R_theta_Phi = transport.R_theta * par.solutes.osmotic_coefficient;
+    field_names           = {"u", "p"};
+    for (const auto &sol : par.solutes.list)
+      {
+        physics::SoluteTransport st;
+        st.d0     = sol.d0;
+        st.d1     = sol.d1;
+        st.m      = sol.isochoric ? 1. / 3. : -1.;
+        st.d_free = sol.d_free;
+        transport.solutes.push_back(st);
+        field_names.push_back(sol.name);
+      }
+    solution_scale.assign(n_fields, 0.);
+    residual_run.assign(n_fields, 0.);
     curves.parse(par.load_curves);
-    for (const auto *list :
-         {&par.bc.displacement, &par.bc.pressure, &par.bc.fluid_pressure, &par.bc.fluid_flux})
+    for (const auto *list : {&par.bc.displacement,
+                             &par.bc.pressure,
+                             &par.bc.fluid_pressure,
+                             &par.bc.fluid_flux,
+                             &par.bc.concentration,
+                             &par.bc.solute_flux})
       for (const BoundaryEntry &e : *list)
         if (!curves.has(e.curve))
           throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
@@ -411,6 +485,21 @@ namespace thrombosim
         if (v[0] < -1e-12)
           throw InputError("Mesh: axisymmetric meshes need r = x >= 0; found a vertex at x = " +
                            std::to_string(v[0]));
+    // Built-in generators may colour cells (subdivided_hyper_rectangle does): start from
+    // material id 0 everywhere; Gmsh meshes keep their physical tags.
+    if (m.type != "gmsh")
+      for (const auto &cell : coarse.active_cell_iterators())
+        cell->set_material_id(0);
+    for (const auto &box : m.region_boxes)
+      for (const auto &cell : coarse.active_cell_iterators())
+        {
+          const Point<dim> c      = cell->center();
+          bool             inside = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            inside = inside && c[d] >= box.lo[d] && c[d] <= box.hi[d];
+          if (inside)
+            cell->set_material_id(box.id);
+        }
     tria.copy_triangulation(coarse);
     if (m.type == "quarter annulus" || m.type == "quarter cylinder")
       tria.set_manifold(1, CylindricalManifold<dim>(2));
@@ -441,6 +530,10 @@ namespace thrombosim
     check(par.bc.pressure, "Pressure");
     check(par.bc.fluid_pressure, "Fluid pressure");
     check(par.bc.fluid_flux, "Fluid flux");
+    if (!par.mesh.solid_regions.empty())
+      ids.insert(par.mesh.interface_id);
+    check(par.bc.concentration, "Concentration");
+    check(par.bc.solute_flux, "Solute flux");
     for (const unsigned int id : par.output.boundary_reports)
       if (!ids.count(id))
         throw InputError("Output/Boundary reports: the mesh has no boundary id " +
@@ -454,15 +547,43 @@ namespace thrombosim
     make_mesh();
     check_boundary_ids();
 
-    fe.push_back(FESystem<dim>(FE_Q<dim>(par.fe.degree_u), dim, FE_Q<dim>(par.fe.degree_p), 1));
+    {
+      const FE_Q<dim> fe_u(par.fe.degree_u), fe_p(par.fe.degree_p), fe_c(par.fe.degree_c);
+      std::vector<const FiniteElement<dim> *> elements       = {&fe_u, &fe_p};
+      std::vector<unsigned int>               multiplicities = {dim, 1};
+      if (n_solutes > 0)
+        {
+          elements.push_back(&fe_c);
+          multiplicities.push_back(n_solutes);
+        }
+      fe.push_back(FESystem<dim>(elements, multiplicities));
+      // Solid-only regions: displacement alone; FE_Nothing puts no fake unknowns there, and
+      // because it is dominated by FE_Q the mixture's p-tilde and c stay free on the
+      // interface, which is therefore impermeable (a natural condition).
+      const FE_Nothing<dim>                   nothing;
+      std::vector<const FiniteElement<dim> *> solid_elements = {&fe_u, &nothing};
+      std::vector<unsigned int>               solid_mult     = {dim, 1};
+      if (n_solutes > 0)
+        {
+          solid_elements.push_back(&nothing);
+          solid_mult.push_back(n_solutes);
+        }
+      fe.push_back(FESystem<dim>(solid_elements, solid_mult));
+    }
+    quadrature.push_back(QGauss<dim>(par.fe.degree_u + 1));
+    face_quadrature.push_back(QGauss<dim - 1>(par.fe.degree_u + 1));
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && solid_ids.count(cell->material_id()))
+        cell->set_active_fe_index(1);
     quadrature.push_back(QGauss<dim>(par.fe.degree_u + 1));
     face_quadrature.push_back(QGauss<dim - 1>(par.fe.degree_u + 1));
     mapping.push_back(MappingQ<dim>(1));
 
     dof_handler.distribute_dofs(fe);
-    // Field-wise numbering: u first, then p-tilde, so that fields are contiguous blocks.
-    std::vector<unsigned int> block(dim + 1, 0);
-    block[dim] = 1;
+    // Field-wise numbering: u, p-tilde, then each solute, so that fields are contiguous.
+    std::vector<unsigned int> block(dim + 1 + n_solutes, 0);
+    for (unsigned int c = dim; c < block.size(); ++c)
+      block[c] = field_of_component(c);
     DoFRenumbering::component_wise(dof_handler, block);
     owned    = dof_handler.locally_owned_dofs();
     relevant = DoFTools::extract_locally_relevant_dofs(dof_handler);
@@ -477,7 +598,7 @@ namespace thrombosim
             for (unsigned int i = 0; i < dofs.size(); ++i)
               if (owned.is_element(dofs[i]))
                 field_of_owned[owned.index_within_set(dofs[i])] =
-                  cell->get_fe().system_to_component_index(i).first < dim ? 0 : 1;
+                  field_of_component(cell->get_fe().system_to_component_index(i).first);
           }
     }
 
@@ -485,6 +606,46 @@ namespace thrombosim
     solution_ghosted.reinit(owned, relevant, mpi);
     rhs.reinit(owned, mpi);
     newton_update.reinit(owned, mpi);
+
+    // Initial state: u = 0, c = the initial concentrations, and p-tilde such that the fluid
+    // pressure p = p-tilde + R theta Phi sum c is zero.
+    {
+      std::vector<double> initial(dim + 1 + n_solutes, 0.);
+      for (unsigned int k = 0; k < n_solutes; ++k)
+        {
+          initial[dim + 1 + k] = par.solutes.list[k].initial;
+          initial[dim] -= transport.R_theta_Phi * par.solutes.list[k].initial;
+        }
+      VectorTools::interpolate(mapping,
+                               dof_handler,
+                               Functions::ConstantFunction<dim>(initial),
+                               solution);
+      // Per-region initial concentrations (and the matching p-tilde), cell by cell; a dof shared
+      // by several cells of the region is corrected once.
+      std::vector<types::global_dof_index>                       dofs;
+      std::set<std::pair<types::global_dof_index, unsigned int>> corrected;
+      for (unsigned int k = 0; k < n_solutes; ++k)
+        for (const auto &[id, value] : par.solutes.list[k].initial_by_region)
+          for (const auto &cell : dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned() && cell->material_id() == id && !is_solid(cell))
+              {
+                const auto &cfe = cell->get_fe();
+                dofs.resize(cfe.n_dofs_per_cell());
+                cell->get_dof_indices(dofs);
+                for (unsigned int i = 0; i < dofs.size(); ++i)
+                  if (owned.is_element(dofs[i]))
+                    {
+                      const unsigned int c = cfe.system_to_component_index(i).first;
+                      if (c == dim + 1 + k)
+                        solution[dofs[i]] = value;
+                      else if (c == dim && corrected.insert({dofs[i], k}).second)
+                        solution[dofs[i]] -=
+                          transport.R_theta_Phi * (value - par.solutes.list[k].initial);
+                    }
+              }
+      solution.compress(VectorOperation::insert);
+      solution_ghosted = solution;
+    }
 
     // The sparsity pattern must hold every Dirichlet coupling that any constraint set makes.
     compute_dirichlet_targets(0.);
@@ -495,6 +656,18 @@ namespace thrombosim
     jacobian.reinit(owned, owned, dsp, mpi);
 
     setup_history();
+    commit_history(); // the storage terms of the initial state, region values included
+    {
+      std::set<types::material_id> local_ids;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() && !is_solid(cell))
+          local_ids.insert(cell->material_id());
+      std::set<types::material_id> all_ids;
+      for (const auto &v : Utilities::MPI::all_gather(
+             mpi, std::vector<types::material_id>(local_ids.begin(), local_ids.end())))
+        all_ids.insert(v.begin(), v.end());
+      mixture_ids.assign(all_ids.begin(), all_ids.end());
+    }
     {
       hp::FEValues<dim> fv(mapping, fe, quadrature, update_quadrature_points | update_JxW_values);
       double            volume = 0.;
@@ -525,6 +698,9 @@ namespace thrombosim
               h->J_n     = 1.;
               h->phi_s   = par.material.phi_s0;
               h->phi_s_n = par.material.phi_s0;
+              h->storage_n.assign(1 + n_solutes, 1. - par.material.phi_s0);
+              for (unsigned int k = 0; k < n_solutes; ++k)
+                h->storage_n[1 + k] *= par.solutes.list[k].initial;
             }
         }
   }
@@ -534,6 +710,7 @@ namespace thrombosim
   MixtureProblem<dim>::compute_dirichlet_targets(const double t)
   {
     dirichlet_targets.clear();
+    const unsigned int               n_components = dim + 1 + n_solutes;
     const FEValuesExtractors::Scalar pressure(dim);
     auto                             component_of = [&](const std::string &c) -> unsigned int {
       if (axisymmetric)
@@ -542,26 +719,83 @@ namespace thrombosim
     };
     for (const BoundaryEntry &e : par.bc.displacement)
       {
-        ComponentMask mask(dim + 1, false);
+        ComponentMask mask(n_components, false);
         mask.set(component_of(e.component), true);
         const double v = e.value * curves.get(e.curve).value(t);
         VectorTools::interpolate_boundary_values(mapping,
                                                  dof_handler,
                                                  e.boundary_id,
-                                                 Functions::ConstantFunction<dim>(v, dim + 1),
+                                                 Functions::ConstantFunction<dim>(v, n_components),
                                                  dirichlet_targets,
                                                  mask);
       }
+    // A prescribed fluid pressure p is continuous with a bath holding the boundary's
+    // concentrations c*: p-tilde = p - R theta Phi sum c* (MODEL.md section 7).
     for (const BoundaryEntry &e : par.bc.fluid_pressure)
       {
-        const double v = e.value * curves.get(e.curve).value(t);
+        double v = e.value * curves.get(e.curve).value(t);
+        for (unsigned int k = 0; k < n_solutes; ++k)
+          v -= transport.R_theta_Phi * bath_concentration(k, e.boundary_id, t);
         VectorTools::interpolate_boundary_values(mapping,
                                                  dof_handler,
                                                  e.boundary_id,
-                                                 Functions::ConstantFunction<dim>(v, dim + 1),
+                                                 Functions::ConstantFunction<dim>(v, n_components),
                                                  dirichlet_targets,
                                                  fe.component_mask(pressure));
       }
+    // Prescribed concentrations; a load curve at 0 switches the condition off (no flux).
+    for (const BoundaryEntry &e : par.bc.concentration)
+      {
+        const double f = curves.get(e.curve).value(t);
+        if (f == 0.)
+          continue;
+        if (!solid_ids.empty() && e.boundary_id == par.mesh.interface_id)
+          {
+            // On the mixture/solid interface: the mixture side's face dofs of the solute.
+            const unsigned int                   c = dim + 1 + solute_index(e.component);
+            std::vector<types::global_dof_index> fdofs;
+            for (const auto &cell : dof_handler.active_cell_iterators())
+              if (!cell->is_artificial() && !is_solid(cell))
+                for (const auto face : cell->face_indices())
+                  if (!cell->at_boundary(face) &&
+                      solid_ids.count(cell->neighbor(face)->material_id()))
+                    {
+                      const auto &cfe = cell->get_fe();
+                      fdofs.resize(cfe.n_dofs_per_face());
+                      cell->face(face)->get_dof_indices(fdofs, cell->active_fe_index());
+                      for (unsigned int i = 0; i < fdofs.size(); ++i)
+                        if (cfe.face_system_to_component_index(i).first == c)
+                          dirichlet_targets[fdofs[i]] = e.value * f;
+                    }
+            continue;
+          }
+        ComponentMask mask(n_components, false);
+        mask.set(dim + 1 + solute_index(e.component), true);
+        VectorTools::interpolate_boundary_values(mapping,
+                                                 dof_handler,
+                                                 e.boundary_id,
+                                                 Functions::ConstantFunction<dim>(e.value * f,
+                                                                                  n_components),
+                                                 dirichlet_targets,
+                                                 mask);
+      }
+    // Solutes held fixed: every dof of the field.
+    {
+      std::vector<types::global_dof_index> dofs;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (!cell->is_artificial())
+          {
+            const auto &cfe = cell->get_fe();
+            dofs.resize(cfe.n_dofs_per_cell());
+            cell->get_dof_indices(dofs);
+            for (unsigned int i = 0; i < dofs.size(); ++i)
+              {
+                const unsigned int c = cfe.system_to_component_index(i).first;
+                if (c > dim && par.solutes.list[c - dim - 1].held_fixed)
+                  dirichlet_targets[dofs[i]] = par.solutes.list[c - dim - 1].initial;
+              }
+          }
+    }
     if (axisymmetric)
       {
         // u_r = 0 on the symmetry axis r = 0.
@@ -588,6 +822,31 @@ namespace thrombosim
   }
 
   template <int dim>
+  unsigned int
+  MixtureProblem<dim>::solute_index(const std::string &name) const
+  {
+    for (unsigned int k = 0; k < n_solutes; ++k)
+      if (par.solutes.list[k].name == name)
+        return k;
+    throw InputError("unknown solute '" + name + "'");
+  }
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::bath_concentration(const unsigned int       k,
+                                          const types::boundary_id b,
+                                          const double             t) const
+  {
+    const auto &sol = par.solutes.list[k];
+    if (sol.held_fixed)
+      return sol.initial;
+    for (const BoundaryEntry &e : par.bc.concentration)
+      if (e.boundary_id == b && e.component == sol.name)
+        return e.value * curves.get(e.curve).value(t);
+    return 0.;
+  }
+
+  template <int dim>
   void
   MixtureProblem<dim>::make_constraints(const bool homogeneous)
   {
@@ -605,37 +864,74 @@ namespace thrombosim
   }
 
   template <int dim>
-  PointState
-  MixtureProblem<dim>::point_state(const Tensor<2, dim> &grad_u,
-                                   const Tensor<1, dim> &u,
-                                   const double          p,
-                                   const Tensor<1, dim> &grad_p,
-                                   const double          R,
-                                   const double          phi_s) const
+  void
+  MixtureProblem<dim>::evaluate_point(const dealii::Vector<double>      &values,
+                                      const std::vector<Tensor<1, dim>> &gradients,
+                                      const double                       R,
+                                      const double                       phi_s,
+                                      const bool                         derivatives,
+                                      PointEvaluation                   &e,
+                                      const bool                         solid) const
   {
-    PointState s;
-    s.F = unit_symmetric_tensor<3>() + embed_gradient<dim>(grad_u, u, R, axisymmetric);
-    s.J = determinant(s.F);
-    if (!(s.J > phi_s) || !std::isfinite(s.J))
-      throw PhysicsError("inadmissible state: J = " + fmt(s.J) + " <= phi_r^s = " + fmt(phi_s) +
+    Tensor<2, dim> grad_u;
+    Tensor<1, dim> u;
+    for (unsigned int a = 0; a < dim; ++a)
+      {
+        u[a]      = values[a];
+        grad_u[a] = gradients[a];
+      }
+    e.F = unit_symmetric_tensor<3>() + embed_gradient<dim>(grad_u, u, R, axisymmetric);
+    e.J = determinant(e.F);
+    if (!(e.J > phi_s) || !std::isfinite(e.J))
+      throw PhysicsError("inadmissible state: J = " + fmt(e.J) + " <= phi_r^s = " + fmt(phi_s) +
                          " (pores closed or element inverted)");
-    s.F_inv                       = invert(s.F);
-    s.F_inv_T                     = transpose(s.F_inv);
-    const SymmetricTensor<2, 3> C = symmetrize(transpose(s.F) * s.F);
-    s.C_inv                       = invert(C);
-    s.p                           = p;
-    s.grad_p                      = embed_vector<dim>(grad_p);
+    for (unsigned int k = 0; k < n_solutes; ++k)
+      if (!std::isfinite(values[dim + 1 + k]))
+        throw PhysicsError("concentration of '" + par.solutes.list[k].name + "' is not finite");
 
+    const SymmetricTensor<2, 3>       C = symmetrize(transpose(e.F) * e.F);
     materials::StressResponse<double> r;
-    ground.add(C, r);
-    s.S  = r.S;
-    s.CC = r.CC;
-    s.P  = s.F * Tensor<2, 3>(s.S) - (p * s.J) * s.F_inv_T;
+    (solid ? wall : ground).add(C, r);
+    e.S  = r.S;
+    e.CC = r.CC;
+    if (solid)
+      {
+        // No fluid, no solutes: every mixture output is zero, and so are its derivatives.
+        const unsigned int no = physics::n_point_outputs(n_solutes);
+        e.out.assign(no, 0.);
+        e.D.assign(no * physics::n_point_inputs(n_solutes), 0.);
+        return;
+      }
 
-    s.K            = permeability.referential(s.J, s.C_inv);
-    s.K_grad_p     = s.K * s.grad_p;
-    s.C_inv_grad_p = s.C_inv * s.grad_p;
-    return s;
+    // Point inputs x = (F, p, Grad p, c_i, Grad c_i), 3D-embedded.
+    const unsigned int nx = physics::n_point_inputs(n_solutes);
+    const unsigned int no = physics::n_point_outputs(n_solutes);
+    e.x.resize(nx);
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        e.x[3 * a + b] = e.F[a][b];
+    e.x[9] = values[dim];
+    for (unsigned int a = 0; a < dim; ++a)
+      e.x[10 + a] = gradients[dim][a];
+    if (dim == 2)
+      e.x[12] = 0.;
+    for (unsigned int k = 0; k < n_solutes; ++k)
+      {
+        e.x[13 + k] = values[dim + 1 + k];
+        for (unsigned int a = 0; a < 3; ++a)
+          e.x[13 + n_solutes + 3 * k + a] = a < dim ? gradients[dim + 1 + k][a] : 0.;
+      }
+    e.out.resize(no);
+    if (!derivatives)
+      {
+        physics::evaluate_mixture_point(transport, e.x, phi_s, e.out);
+        return;
+      }
+    // Forward AD over the point inputs: exact derivatives of every output.
+    if (nx <= max_static_inputs)
+      point_derivatives<ADStatic>(transport, e.x, phi_s, e.out, e.D);
+    else
+      point_derivatives<ADDynamic>(transport, e.x, phi_s, e.out, e.D);
   }
 
   template <int dim>
@@ -652,14 +948,16 @@ namespace thrombosim
       jacobian = 0.;
     residual = 0.;
 
-    const FEValuesExtractors::Vector disp(0);
-    const FEValuesExtractors::Scalar pres(dim);
-    hp::FEValues<dim>                hp_fe_values(mapping,
+    const unsigned int    n_comp = dim + 1 + n_solutes;
+    const unsigned int    N      = n_solutes;
+    const unsigned int    nx     = physics::n_point_inputs(N);
+    const unsigned int    no     = physics::n_point_outputs(N);
+    hp::FEValues<dim>     hp_fe_values(mapping,
                                    fe,
                                    quadrature,
                                    update_values | update_gradients | update_quadrature_points |
                                      update_JxW_values);
-    hp::FEFaceValues<dim>            hp_face_values(mapping,
+    hp::FEFaceValues<dim> hp_face_values(mapping,
                                          fe,
                                          face_quadrature,
                                          update_values | update_gradients |
@@ -667,23 +965,29 @@ namespace thrombosim
                                            update_JxW_values);
 
     std::map<types::boundary_id, double> pressure_at, flux_at;
+    // (boundary, solute) -> prescribed outward solute flux
+    std::map<std::pair<types::boundary_id, unsigned int>, double> solute_flux_at;
     for (const BoundaryEntry &e : par.bc.pressure)
       pressure_at[e.boundary_id] += e.value * curves.get(e.curve).value(time);
     for (const BoundaryEntry &e : par.bc.fluid_flux)
       flux_at[e.boundary_id] += e.value * curves.get(e.curve).value(time);
+    for (const BoundaryEntry &e : par.bc.solute_flux)
+      solute_flux_at[{e.boundary_id, solute_index(e.component)}] +=
+        e.value * curves.get(e.curve).value(time);
 
-    FullMatrix<double>                   cell_matrix;
-    dealii::Vector<double>               cell_rhs;
-    std::vector<types::global_dof_index> dofs;
-    std::vector<Tensor<2, dim>>          grad_u;
-    std::vector<Tensor<1, dim>>          u_val, grad_p;
-    std::vector<double>                  p_val;
+    FullMatrix<double>                       cell_matrix;
+    dealii::Vector<double>                   cell_rhs;
+    std::vector<types::global_dof_index>     dofs;
+    std::vector<dealii::Vector<double>>      vals;
+    std::vector<std::vector<Tensor<1, dim>>> grads;
     // Per-dof shape data at one quadrature point.
-    std::vector<Tensor<2, 3>>          G, L, GS, LT;
-    std::vector<Tensor<1, 3>>          dKg, KgN;
+    std::vector<unsigned int>          comp;
+    std::vector<Tensor<2, 3>>          G, GS;
     std::vector<SymmetricTensor<2, 3>> dE, CC_dE;
-    std::vector<double>                trL, N;
+    std::vector<double>                N_val;
     std::vector<Tensor<1, 3>>          gradN;
+    std::vector<double>                Dj; // d out / d dof_j, n x no
+    PointEvaluation                    e;
 
     bool        failed = false;
     std::string failure;
@@ -701,25 +1005,20 @@ namespace thrombosim
         cell_rhs.reinit(n);
         dofs.resize(n);
         cell->get_dof_indices(dofs);
-        grad_u.resize(nq);
-        u_val.resize(nq);
-        grad_p.resize(nq);
-        p_val.resize(nq);
-        fv[disp].get_function_gradients(state_ghosted, grad_u);
-        fv[disp].get_function_values(state_ghosted, u_val);
-        fv[pres].get_function_values(state_ghosted, p_val);
-        fv[pres].get_function_gradients(state_ghosted, grad_p);
+        vals.assign(nq, dealii::Vector<double>(n_comp));
+        grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+        fv.get_function_values(state_ghosted, vals);
+        fv.get_function_gradients(state_ghosted, grads);
+        comp.resize(n);
         G.resize(n);
-        L.resize(n);
         GS.resize(n);
-        LT.resize(n);
-        dKg.resize(n);
-        KgN.resize(n);
         dE.resize(n);
         CC_dE.resize(n);
-        trL.resize(n);
-        N.resize(n);
+        N_val.resize(n);
         gradN.resize(n);
+        Dj.resize(n * no);
+        for (unsigned int i = 0; i < n; ++i)
+          comp[i] = cfe.system_to_component_index(i).first;
 
         const auto hist = history.get_data(cell);
         try
@@ -730,14 +1029,17 @@ namespace thrombosim
                 const double      R     = x[0];
                 const double      w     = fv.JxW(q) * weight(x);
                 const double      phi_s = hist[q]->phi_s;
-                const PointState  s =
-                  point_state(grad_u[q], u_val[q], p_val[q], grad_p[q], R, phi_s);
-                const double       fluid_change = (s.J - phi_s) - (hist[q]->J_n - hist[q]->phi_s_n);
-                const Tensor<2, 3> FT           = transpose(s.F);
+                evaluate_point(vals[q], grads[q], R, phi_s, with_matrix, e, is_solid(cell));
+                const Tensor<2, 3> FT = transpose(e.F);
+                Tensor<2, 3>       P  = e.F * Tensor<2, 3>(e.S);
+                for (unsigned int a = 0; a < 3; ++a)
+                  for (unsigned int b = 0; b < 3; ++b)
+                    P[a][b] += e.out[3 * a + b];
+                const std::vector<double> &sn = hist[q]->storage_n;
 
                 for (unsigned int i = 0; i < n; ++i)
                   {
-                    const unsigned int c = cfe.system_to_component_index(i).first;
+                    const unsigned int c = comp[i];
                     if (c < dim)
                       {
                         G[i]                    = 0;
@@ -746,103 +1048,153 @@ namespace thrombosim
                           G[i][c][b] = gN[b];
                         if (axisymmetric && c == 0)
                           G[i][2][2] = fv.shape_value(i, q) / R;
-                        L[i]   = G[i] * s.F_inv;
-                        trL[i] = trace(L[i]);
-                        dE[i]  = symmetrize(FT * G[i]);
-                        cell_rhs(i) -= scalar_product(s.P, G[i]) * w;
+                        dE[i] = symmetrize(FT * G[i]);
+                        cell_rhs(i) -= scalar_product(P, G[i]) * w;
                       }
                     else
                       {
-                        N[i]     = fv.shape_value(i, q);
+                        N_val[i] = fv.shape_value(i, q);
                         gradN[i] = embed_vector<dim>(fv.shape_grad(i, q));
-                        cell_rhs(i) -= (N[i] * fluid_change + dt * (gradN[i] * s.K_grad_p)) * w;
+                        // storage and flux outputs of this field
+                        const unsigned int f        = c - dim; // 0: fluid, 1 + k: solute k
+                        const unsigned int os       = f == 0 ? 9 : 13 + (f - 1);
+                        const unsigned int of       = f == 0 ? 10 : 13 + N + 3 * (f - 1);
+                        double             flux_dot = 0.;
+                        for (unsigned int a = 0; a < 3; ++a)
+                          flux_dot += gradN[i][a] * e.out[of + a];
+                        cell_rhs(i) -= (N_val[i] * (e.out[os] - sn[f]) - dt * flux_dot) * w;
                       }
                   }
                 if (!with_matrix)
                   continue;
-                // Everything that depends on j alone, so that the (i, j) loop is a few dot
-                // products.
-                const Tensor<2, 3> S_full(s.S);
+
+                // Everything that depends on j alone.
+                const Tensor<2, 3> S_full(e.S);
                 for (unsigned int j = 0; j < n; ++j)
-                  if (cfe.system_to_component_index(j).first < dim)
-                    {
-                      CC_dE[j] = s.CC * dE[j];
-                      GS[j]    = G[j] * S_full;
-                      LT[j]    = transpose(L[j]);
-                      dKg[j]   = permeability.derivative_times(
-                        s.J, s.C_inv, trL[j], 2. * dE[j], s.grad_p, s.C_inv_grad_p);
-                    }
-                  else
-                    KgN[j] = s.K * gradN[j];
-                const double pJ = s.p * s.J;
+                  {
+                    double *d = &Dj[j * no];
+                    if (comp[j] < dim)
+                      {
+                        CC_dE[j] = e.CC * dE[j];
+                        GS[j]    = G[j] * S_full;
+                        for (unsigned int o = 0; o < no; ++o)
+                          {
+                            const double *row = &e.D[o * nx];
+                            double        v   = 0.;
+                            for (unsigned int a = 0; a < 3; ++a)
+                              for (unsigned int b = 0; b < 3; ++b)
+                                v += row[3 * a + b] * G[j][a][b];
+                            d[o] = v;
+                          }
+                      }
+                    else
+                      {
+                        const unsigned int f  = comp[j] - dim;
+                        const unsigned int iv = f == 0 ? 9 : 13 + (f - 1);
+                        const unsigned int ig = f == 0 ? 10 : 13 + N + 3 * (f - 1);
+                        for (unsigned int o = 0; o < no; ++o)
+                          {
+                            const double *row = &e.D[o * nx];
+                            d[o]              = row[iv] * N_val[j] + row[ig] * gradN[j][0] +
+                                   row[ig + 1] * gradN[j][1] + row[ig + 2] * gradN[j][2];
+                          }
+                      }
+                  }
                 for (unsigned int i = 0; i < n; ++i)
                   {
-                    const bool i_u = cfe.system_to_component_index(i).first < dim;
-                    for (unsigned int j = 0; j < n; ++j)
+                    const unsigned int ci = comp[i];
+                    if (ci < dim)
                       {
-                        const bool j_u = cfe.system_to_component_index(j).first < dim;
-                        double     k;
-                        if (i_u && j_u)
-                          k = scalar_product(G[i], GS[j]) + dE[i] * CC_dE[j] -
-                              pJ * (trL[i] * trL[j] - scalar_product(L[i], LT[j]));
-                        else if (i_u)
-                          k = -N[j] * s.J * trL[i];
-                        else if (j_u)
-                          k = N[i] * s.J * trL[j] + dt * (gradN[i] * dKg[j]);
-                        else
-                          k = dt * (gradN[i] * KgN[j]);
-                        cell_matrix(i, j) += k * w;
+                        for (unsigned int j = 0; j < n; ++j)
+                          {
+                            const double *d = &Dj[j * no];
+                            double        k = 0.;
+                            for (unsigned int a = 0; a < 3; ++a)
+                              for (unsigned int b = 0; b < 3; ++b)
+                                k += G[i][a][b] * d[3 * a + b];
+                            if (comp[j] < dim)
+                              k += scalar_product(G[i], GS[j]) + dE[i] * CC_dE[j];
+                            cell_matrix(i, j) += k * w;
+                          }
+                      }
+                    else
+                      {
+                        const unsigned int f  = ci - dim;
+                        const unsigned int os = f == 0 ? 9 : 13 + (f - 1);
+                        const unsigned int of = f == 0 ? 10 : 13 + N + 3 * (f - 1);
+                        for (unsigned int j = 0; j < n; ++j)
+                          {
+                            const double *d = &Dj[j * no];
+                            const double  k = N_val[i] * d[os] -
+                                             dt * (gradN[i][0] * d[of] + gradN[i][1] * d[of + 1] +
+                                                   gradN[i][2] * d[of + 2]);
+                            cell_matrix(i, j) += k * w;
+                          }
                       }
                   }
               }
 
-            // Boundary terms: follower pressure and prescribed fluid flux.
+            // Boundary terms: follower pressure, prescribed fluid and solute fluxes.
             for (const auto f : cell->face_indices())
               {
                 if (!cell->face(f)->at_boundary())
                   continue;
-                const types::boundary_id bid = cell->face(f)->boundary_id();
-                const auto               pit = pressure_at.find(bid);
-                const auto               fit = flux_at.find(bid);
-                if (pit == pressure_at.end() && fit == flux_at.end())
+                const types::boundary_id bid             = cell->face(f)->boundary_id();
+                const auto               pit             = pressure_at.find(bid);
+                const auto               fit             = flux_at.find(bid);
+                bool                     any_solute_flux = false;
+                for (unsigned int k = 0; k < N; ++k)
+                  any_solute_flux = any_solute_flux || solute_flux_at.count({bid, k});
+                if (pit == pressure_at.end() && fit == flux_at.end() && !any_solute_flux)
                   continue;
                 hp_face_values.reinit(cell, f);
-                const FEFaceValues<dim>    &ff = hp_face_values.get_present_fe_values();
-                const unsigned int          nf = ff.n_quadrature_points;
-                std::vector<Tensor<2, dim>> gu(nf);
-                std::vector<Tensor<1, dim>> uv(nf);
-                ff[disp].get_function_gradients(state_ghosted, gu);
-                ff[disp].get_function_values(state_ghosted, uv);
+                const FEFaceValues<dim>            &ff = hp_face_values.get_present_fe_values();
+                const unsigned int                  nf = ff.n_quadrature_points;
+                std::vector<dealii::Vector<double>> fvals(nf, dealii::Vector<double>(n_comp));
+                std::vector<std::vector<Tensor<1, dim>>> fgrads(
+                  nf, std::vector<Tensor<1, dim>>(n_comp));
+                ff.get_function_values(state_ghosted, fvals);
+                ff.get_function_gradients(state_ghosted, fgrads);
                 for (unsigned int q = 0; q < nf; ++q)
                   {
                     const Point<dim> &x = ff.quadrature_point(q);
                     const double      w = ff.JxW(q) * weight(x);
-                    if (fit != flux_at.end())
-                      for (unsigned int i = 0; i < n; ++i)
-                        if (cfe.system_to_component_index(i).first == dim)
+                    for (unsigned int i = 0; i < n; ++i)
+                      {
+                        if (comp[i] == dim && fit != flux_at.end())
                           cell_rhs(i) -= dt * ff.shape_value(i, q) * fit->second * w;
+                        if (comp[i] > dim)
+                          {
+                            const auto it = solute_flux_at.find({bid, comp[i] - dim - 1});
+                            if (it != solute_flux_at.end())
+                              cell_rhs(i) -= dt * ff.shape_value(i, q) * it->second * w;
+                          }
+                      }
                     if (pit == pressure_at.end())
                       continue;
-                    const double       pn = pit->second;
-                    const Tensor<2, 3> F  = unit_symmetric_tensor<3>() +
-                                           embed_gradient<dim>(gu[q], uv[q], x[0], axisymmetric);
+                    const double   pn = pit->second;
+                    Tensor<2, dim> gu;
+                    Tensor<1, dim> uv;
+                    for (unsigned int a = 0; a < dim; ++a)
+                      {
+                        uv[a] = fvals[q][a];
+                        gu[a] = fgrads[q][a];
+                      }
+                    const Tensor<2, 3> F =
+                      unit_symmetric_tensor<3>() + embed_gradient<dim>(gu, uv, x[0], axisymmetric);
                     const double       J      = determinant(F);
                     const Tensor<2, 3> F_inv  = invert(F);
                     const Tensor<1, 3> N0     = embed_vector<dim>(ff.normal_vector(q));
                     const Tensor<1, 3> FinvTN = transpose(F_inv) * N0;
                     const Tensor<1, 3> t      = (pn * J) * FinvTN; // = -traction * da/dA
                     for (unsigned int i = 0; i < n; ++i)
-                      {
-                        const unsigned int c = cfe.system_to_component_index(i).first;
-                        if (c >= dim)
-                          continue;
-                        cell_rhs(i) -= ff.shape_value(i, q) * t[c] * w;
-                      }
+                      if (comp[i] < dim)
+                        cell_rhs(i) -= ff.shape_value(i, q) * t[comp[i]] * w;
                     if (!with_matrix)
                       continue;
                     for (unsigned int j = 0; j < n; ++j)
                       {
-                        const unsigned int cj = cfe.system_to_component_index(j).first;
+                        const unsigned int cj = comp[j];
                         if (cj >= dim)
                           continue;
                         Tensor<2, 3>         Gj;
@@ -855,19 +1207,16 @@ namespace thrombosim
                         const Tensor<1, 3> dt_vec =
                           (pn * J) * (trace(Lj) * FinvTN - transpose(Lj) * FinvTN);
                         for (unsigned int i = 0; i < n; ++i)
-                          {
-                            const unsigned int c = cfe.system_to_component_index(i).first;
-                            if (c < dim)
-                              cell_matrix(i, j) += ff.shape_value(i, q) * dt_vec[c] * w;
-                          }
+                          if (comp[i] < dim)
+                            cell_matrix(i, j) += ff.shape_value(i, q) * dt_vec[comp[i]] * w;
                       }
                   }
               }
           }
-        catch (const PhysicsError &e)
+        catch (const PhysicsError &ex)
           {
             failed  = true;
-            failure = e.what();
+            failure = ex.what();
             break;
           }
 
@@ -884,24 +1233,20 @@ namespace thrombosim
       }
 
     // Every rank learns of a failure anywhere, so that all of them cut the step together.
-    if (Utilities::MPI::max(failed ? 1 : 0, mpi) > 0)
-      {
-        if (with_matrix)
-          jacobian.compress(VectorOperation::add);
-        residual.compress(VectorOperation::add);
-        throw PhysicsError(failed ? failure : std::string("inadmissible state on another rank"));
-      }
     if (with_matrix)
       jacobian.compress(VectorOperation::add);
     residual.compress(VectorOperation::add);
+    if (Utilities::MPI::max(failed ? 1 : 0, mpi) > 0)
+      throw PhysicsError(failed ? failure : std::string("inadmissible state on another rank"));
   }
 
   template <int dim>
   void
-  MixtureProblem<dim>::field_norms(const Vector &v, std::array<double, n_fields> &norms) const
+  MixtureProblem<dim>::field_norms(const Vector &v, std::vector<double> &norms) const
   {
-    std::array<double, n_fields> local{};
-    unsigned int                 k = 0;
+    std::vector<double> local(n_fields, 0.);
+    norms.assign(n_fields, 0.);
+    unsigned int k = 0;
     for (const auto i : owned)
       {
         const unsigned int f = field_of_owned[k++];
@@ -952,14 +1297,14 @@ namespace thrombosim
   unsigned int
   MixtureProblem<dim>::newton(NewtonHistory &hist)
   {
-    const auto                   &np = par.newton;
-    std::array<double, n_fields>  ref{}, res{}, sol{};
-    std::array<double, n_fields>  last_upd{};
-    std::array<double, n_fields> &scale = solution_scale;
-    last_upd.fill(std::numeric_limits<double>::infinity());
+    const auto          &np = par.newton;
+    std::vector<double>  ref(n_fields, 0.), res(n_fields, 0.), sol(n_fields, 0.);
+    std::vector<double>  last_upd(n_fields, 0.);
+    std::vector<double> &scale = solution_scale;
+    std::fill(last_upd.begin(), last_upd.end(), std::numeric_limits<double>::infinity());
     hist.residual.clear();
     hist.update.clear();
-    auto merit = [&](const std::array<double, n_fields> &r) {
+    auto merit = [&](const std::vector<double> &r) {
       double m = 0.;
       for (unsigned int f = 0; f < n_fields; ++f)
         m += std::pow(r[f] / std::max(ref[f], 1e-300), 2);
@@ -973,14 +1318,17 @@ namespace thrombosim
         field_norms(rhs, res);
         for (unsigned int f = 0; f < n_fields; ++f)
           if (it <= 1)
-            ref[f] = std::max(ref[f], res[f]);
+            {
+              ref[f]          = std::max(ref[f], res[f]);
+              residual_run[f] = std::max(residual_run[f], ref[f]);
+            }
         field_norms(solution, sol);
 
         bool converged = it > 0;
         for (unsigned int f = 0; f < n_fields; ++f)
           {
             const bool r_ok =
-              res[f] <= np.residual_tolerance * ref[f] || res[f] <= np.absolute_residual;
+              res[f] <= np.residual_tolerance * residual_run[f] || res[f] <= np.absolute_residual;
             // Relative to the largest norm the field has had in the run: a field that decays
             // to zero (the pore pressure after consolidation) must not demand ever more digits.
             scale[f]        = std::max(scale[f], sol[f]);
@@ -1014,8 +1362,8 @@ namespace thrombosim
         solve_linear();
         // Update norms over all dofs (the constrained ones carry the boundary increment).
         {
-          std::array<double, n_fields> local{};
-          unsigned int                 k = 0;
+          std::vector<double> local(n_fields, 0.);
+          unsigned int        k = 0;
           for (const auto i : owned)
             local[field_of_owned[k++]] += newton_update[i] * newton_update[i];
           for (unsigned int f = 0; f < n_fields; ++f)
@@ -1033,15 +1381,15 @@ namespace thrombosim
             make_constraints(true);
             for (unsigned int ls = 0; ls < 6; ++ls)
               {
-                bool                         ok = true;
-                std::array<double, n_fields> r_trial{};
+                bool                ok = true;
+                std::vector<double> r_trial(n_fields, 0.);
                 try
                   {
                     assemble(false, trial, rhs, true);
                     field_norms(rhs, r_trial);
                     bool small = true; // at the round-off floor there is nothing to decrease
                     for (unsigned int f = 0; f < n_fields; ++f)
-                      small = small && (r_trial[f] <= np.residual_tolerance * ref[f] ||
+                      small = small && (r_trial[f] <= np.residual_tolerance * residual_run[f] ||
                                         r_trial[f] <= np.absolute_residual);
                     ok = small || merit(r_trial) <= (1. - 1e-4 * alpha) * m0;
                   }
@@ -1071,40 +1419,53 @@ namespace thrombosim
   void
   MixtureProblem<dim>::commit_history()
   {
-    const FEValuesExtractors::Vector disp(0);
-    hp::FEValues<dim>                hp_fe_values(mapping,
+    hp::FEValues<dim>                        hp_fe_values(mapping,
                                    fe,
                                    quadrature,
                                    update_values | update_gradients | update_quadrature_points);
-    std::vector<Tensor<2, dim>>      grad_u;
-    std::vector<Tensor<1, dim>>      u_val;
+    const unsigned int                       n_comp = dim + 1 + n_solutes;
+    std::vector<dealii::Vector<double>>      vals;
+    std::vector<std::vector<Tensor<1, dim>>> grads;
+    PointEvaluation                          e;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           hp_fe_values.reinit(cell);
           const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
-          grad_u.resize(fv.n_quadrature_points);
-          u_val.resize(fv.n_quadrature_points);
-          fv[disp].get_function_gradients(solution_ghosted, grad_u);
-          fv[disp].get_function_values(solution_ghosted, u_val);
+          const unsigned int   nq = fv.n_quadrature_points;
+          vals.assign(nq, dealii::Vector<double>(n_comp));
+          grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+          fv.get_function_values(solution_ghosted, vals);
+          fv.get_function_gradients(solution_ghosted, grads);
           const auto hist = history.get_data(cell);
-          for (unsigned int q = 0; q < fv.n_quadrature_points; ++q)
+          for (unsigned int q = 0; q < nq; ++q)
             {
-              const Tensor<2, 3> F =
-                unit_symmetric_tensor<3>() +
-                embed_gradient<dim>(grad_u[q], u_val[q], fv.quadrature_point(q)[0], axisymmetric);
-              hist[q]->J_n     = determinant(F);
-              hist[q]->phi_s_n = hist[q]->phi_s;
+              evaluate_point(vals[q],
+                             grads[q],
+                             fv.quadrature_point(q)[0],
+                             hist[q]->phi_s,
+                             false,
+                             e,
+                             is_solid(cell));
+              hist[q]->J_n          = e.J;
+              hist[q]->phi_s_n      = hist[q]->phi_s;
+              hist[q]->storage_n[0] = e.out[9];
+              for (unsigned int k = 0; k < n_solutes; ++k)
+                hist[q]->storage_n[1 + k] = e.out[13 + k];
             }
         }
   }
+
 
   template <int dim>
   void
   MixtureProblem<dim>::record_probes_and_boundaries()
   {
+    const unsigned int n_comp = dim + 1 + n_solutes;
+    const unsigned int zz     = axisymmetric ? 1 : 2; // the z axis in the 3x3 embedding
     // Probes: the rank owning the cell around the point evaluates; a sum gathers the values.
-    const unsigned int  n_per_probe = dim + 2;
+    // Per probe: u (dim), p-tilde, J, then per solute c and d_zz.
+    const unsigned int  n_per_probe = dim + 2 + 2 * n_solutes;
     std::vector<double> local(par.output.probes.size() * n_per_probe, 0.);
     std::vector<double> found(par.output.probes.size(), 0.);
     for (unsigned int k = 0; k < par.output.probes.size(); ++k)
@@ -1120,25 +1481,25 @@ namespace thrombosim
             const Quadrature<dim> qx(GeometryInfo<dim>::project_to_unit_cell(cp.second));
             FEValues<dim> fv(mapping[0], cp.first->get_fe(), qx, update_values | update_gradients);
             fv.reinit(cp.first);
-            std::vector<dealii::Vector<double>>      v(1, dealii::Vector<double>(dim + 1));
-            std::vector<std::vector<Tensor<1, dim>>> g(1, std::vector<Tensor<1, dim>>(dim + 1));
+            std::vector<dealii::Vector<double>>      v(1, dealii::Vector<double>(n_comp));
+            std::vector<std::vector<Tensor<1, dim>>> g(1, std::vector<Tensor<1, dim>>(n_comp));
             fv.get_function_values(solution_ghosted, v);
             fv.get_function_gradients(solution_ghosted, g);
-            Tensor<2, dim> gu;
-            Tensor<1, dim> uv;
-            for (unsigned int a = 0; a < dim; ++a)
+            PointEvaluation e;
+            evaluate_point(
+              v[0], g[0], std::max(x[0], 1e-12), par.material.phi_s0, false, e, is_solid(cp.first));
+            double *out = &local[k * n_per_probe];
+            for (unsigned int a = 0; a <= dim; ++a)
+              out[a] = v[0][a];
+            out[dim + 1]                   = e.J;
+            const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+            for (unsigned int s = 0; s < n_solutes; ++s)
               {
-                uv[a] = v[0][a];
-                for (unsigned int b = 0; b < dim; ++b)
-                  gu[a][b] = g[0][a][b];
+                const auto &st           = transport.solutes[s];
+                out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
+                out[dim + 2 + 2 * s + 1] = st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz];
               }
-            const Tensor<2, 3> F = unit_symmetric_tensor<3>() +
-                                   embed_gradient<dim>(gu, uv, std::max(x[0], 1e-12), axisymmetric);
-            for (unsigned int a = 0; a < dim; ++a)
-              local[k * n_per_probe + a] = v[0][a];
-            local[k * n_per_probe + dim]     = v[0][dim];
-            local[k * n_per_probe + dim + 1] = determinant(F);
-            found[k]                         = 1.;
+            found[k] = 1.;
           }
         catch (const std::exception &)
           {}
@@ -1155,15 +1516,14 @@ namespace thrombosim
       }
 
     // Boundary reports from the unconstrained residual: at a boundary dof the internal force
-    // of the converged state is the reaction; for p-tilde it is dt times the outflow.
+    // of the converged state is the reaction; for p-tilde and each solute it is the step's
+    // change of the amount, -dt times the outflow.
     std::vector<double> bvals;
     if (!par.output.boundary_reports.empty())
       {
         Vector full(owned, mpi);
         assemble(false, solution, full, false);
-        Vector full_ghosted(owned, relevant, mpi);
-        full_ghosted = full;
-        std::vector<double> sums(par.output.boundary_reports.size() * (dim + 1), 0.);
+        std::vector<double>                  sums(par.output.boundary_reports.size() * n_comp, 0.);
         std::vector<types::global_dof_index> fdofs;
         for (unsigned int k = 0; k < par.output.boundary_reports.size(); ++k)
           {
@@ -1180,7 +1540,7 @@ namespace thrombosim
                       cell->face(f)->get_dof_indices(fdofs, cell->active_fe_index());
                       for (unsigned int i = 0; i < fdofs.size(); ++i)
                         if (owned.is_element(fdofs[i]) && seen.insert(fdofs[i]).second)
-                          sums[k * (dim + 1) + cfe.face_system_to_component_index(i).first] -=
+                          sums[k * n_comp + cfe.face_system_to_component_index(i).first] -=
                             full[fdofs[i]];
                     }
           }
@@ -1189,11 +1549,64 @@ namespace thrombosim
           {
             // Sum of R_u at the boundary's dofs: the force the supports apply, int P N dA.
             for (unsigned int c = 0; c < dim; ++c)
-              bvals.push_back(sums[k * (dim + 1) + c]);
-            // Sum of R_p there is the volume change of the step, -dt times the outflow.
-            bvals.push_back(-sums[k * (dim + 1) + dim] / dt);
+              bvals.push_back(sums[k * n_comp + c]);
+            for (unsigned int c = dim; c < n_comp; ++c)
+              bvals.push_back(-sums[k * n_comp + c] / dt);
           }
       }
+
+    // Total amount of each solute, int (J - phi_s) c dV, and the fluid volume.
+    // With several mixture regions, also per region (material id) after the totals.
+    const unsigned int  n_per    = 1 + n_solutes;
+    const unsigned int  n_groups = mixture_ids.size() > 1 ? 1 + mixture_ids.size() : 1;
+    std::vector<double> amounts(n_per * n_groups, 0.);
+    {
+      hp::FEValues<dim>                        hp_fe_values(mapping,
+                                     fe,
+                                     quadrature,
+                                     update_values | update_gradients | update_quadrature_points |
+                                       update_JxW_values);
+      std::vector<dealii::Vector<double>>      vals;
+      std::vector<std::vector<Tensor<1, dim>>> grads;
+      PointEvaluation                          e;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() && !is_solid(cell)) // the mixture's amounts only
+          {
+            hp_fe_values.reinit(cell);
+            const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
+            const unsigned int   nq = fv.n_quadrature_points;
+            vals.assign(nq, dealii::Vector<double>(n_comp));
+            grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+            fv.get_function_values(solution_ghosted, vals);
+            fv.get_function_gradients(solution_ghosted, grads);
+            const auto hist = history.get_data(cell);
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                const double w = fv.JxW(q) * weight(fv.quadrature_point(q));
+                evaluate_point(vals[q],
+                               grads[q],
+                               fv.quadrature_point(q)[0],
+                               hist[q]->phi_s,
+                               false,
+                               e,
+                               is_solid(cell));
+                const unsigned int g =
+                  n_groups == 1 ?
+                    0 :
+                    1 + (std::find(mixture_ids.begin(), mixture_ids.end(), cell->material_id()) -
+                         mixture_ids.begin());
+                // The total (group 0), and the region's own group when there are several.
+                const unsigned int groups[2] = {0u, g};
+                for (unsigned int k = 0; k < (g > 0 ? 2u : 1u); ++k)
+                  {
+                    amounts[groups[k] * n_per] += e.out[9] * w;
+                    for (unsigned int s = 0; s < n_solutes; ++s)
+                      amounts[groups[k] * n_per + 1 + s] += e.out[13 + s] * w;
+                  }
+              }
+          }
+      Utilities::MPI::sum(amounts, mpi, amounts);
+    }
 
     if (summary.probes.columns.empty())
       {
@@ -1207,6 +1620,11 @@ namespace thrombosim
               summary.probes.columns.push_back(pp.name + "_" + c);
             summary.probes.columns.push_back(pp.name + "_p");
             summary.probes.columns.push_back(pp.name + "_J");
+            for (const auto &sol : par.solutes.list)
+              {
+                summary.probes.columns.push_back(pp.name + "_" + sol.name);
+                summary.probes.columns.push_back(pp.name + "_" + sol.name + "_dzz");
+              }
           }
         const std::vector<std::string> fn = axisymmetric ?
                                               std::vector<std::string>{"Fr", "Fz"} :
@@ -1217,7 +1635,20 @@ namespace thrombosim
             for (const auto &c : fn)
               summary.boundaries.columns.push_back("b" + std::to_string(id) + "_" + c);
             summary.boundaries.columns.push_back("b" + std::to_string(id) + "_Q");
+            for (const auto &sol : par.solutes.list)
+              summary.boundaries.columns.push_back("b" + std::to_string(id) + "_" + sol.name +
+                                                   "_Q");
           }
+        summary.amounts.columns = {"time", "fluid_volume"};
+        for (const auto &sol : par.solutes.list)
+          summary.amounts.columns.push_back(sol.name);
+        if (mixture_ids.size() > 1)
+          for (const auto id : mixture_ids)
+            {
+              summary.amounts.columns.push_back("fluid_volume@" + std::to_string(id));
+              for (const auto &sol : par.solutes.list)
+                summary.amounts.columns.push_back(sol.name + "@" + std::to_string(id));
+            }
       }
     std::vector<double> row{time};
     row.insert(row.end(), local.begin(), local.end());
@@ -1225,9 +1656,14 @@ namespace thrombosim
     std::vector<double> brow{time};
     brow.insert(brow.end(), bvals.begin(), bvals.end());
     summary.boundaries.rows.push_back(brow);
+    std::vector<double> arow{time};
+    arow.insert(arow.end(), amounts.begin(), amounts.end());
+    summary.amounts.rows.push_back(arow);
 
     if (Utilities::MPI::this_mpi_process(mpi) == 0 && !par.output.directory.empty())
-      for (const auto *t : {&summary.probes, &summary.boundaries})
+      for (const auto &[t, name] : {std::make_pair(&summary.probes, "probes.csv"),
+                                    std::make_pair(&summary.boundaries, "boundaries.csv"),
+                                    std::make_pair(&summary.amounts, "amounts.csv")})
         {
           std::ostringstream s;
           s << std::setprecision(12);
@@ -1240,11 +1676,10 @@ namespace thrombosim
                 s << (c ? "," : "") << r[c];
               s << '\n';
             }
-          write_atomically(par.output.directory +
-                             (t == &summary.probes ? "/probes.csv" : "/boundaries.csv"),
-                           s.str());
+          write_atomically(par.output.directory + "/" + name, s.str());
         }
   }
+
 
   template <int dim>
   void
@@ -1252,7 +1687,8 @@ namespace thrombosim
   {
     if (!par.output.vtu || par.output.directory.empty())
       return;
-    // Cell averages of the quadrature-point quantities: J, p, Cauchy stress, fluid flux.
+    // Cell averages of the quadrature-point quantities: J, p, Cauchy stress, fluid flux, and
+    // per solute its flux and d_zz.
     const unsigned int             n_sig = 6;
     const std::vector<std::string> sig_names =
       axisymmetric ?
@@ -1260,91 +1696,157 @@ namespace thrombosim
           "sigma_rr", "sigma_zz", "sigma_tt", "sigma_rz", "sigma_zt", "sigma_rt"} :
         std::vector<std::string>{
           "sigma_xx", "sigma_yy", "sigma_zz", "sigma_xy", "sigma_yz", "sigma_xz"};
-    const unsigned int                 sig_i[6] = {0, 1, 2, 0, 1, 0}, sig_j[6] = {0, 1, 2, 1, 2, 2};
-    const unsigned int                 n_cells = tria.n_active_cells();
-    std::vector<dealii::Vector<float>> cellv(2 + n_sig + dim + 1, dealii::Vector<float>(n_cells));
-    const FEValuesExtractors::Vector   disp(0);
-    const FEValuesExtractors::Scalar   pres(dim);
-    hp::FEValues<dim>                  hp_fe_values(mapping,
+    const unsigned int sig_i[6] = {0, 1, 2, 0, 1, 0}, sig_j[6] = {0, 1, 2, 1, 2, 2};
+    const unsigned int zz      = axisymmetric ? 1 : 2;
+    const unsigned int n_cells = tria.n_active_cells();
+    const unsigned int n_comp  = dim + 1 + n_solutes;
+    // J, p, sigma (6), w (dim), per solute: j (dim), d_zz; then region.
+    const unsigned int                       n_base = 2 + n_sig + dim;
+    std::vector<dealii::Vector<float>>       cellv(n_base + n_solutes * (dim + 1) + 1,
+                                             dealii::Vector<float>(n_cells));
+    hp::FEValues<dim>                        hp_fe_values(mapping,
                                    fe,
                                    quadrature,
                                    update_values | update_gradients | update_quadrature_points |
                                      update_JxW_values);
-    std::vector<Tensor<2, dim>>        grad_u;
-    std::vector<Tensor<1, dim>>        u_val, grad_p;
-    std::vector<double>                p_val;
+    std::vector<dealii::Vector<double>>      vals;
+    std::vector<std::vector<Tensor<1, dim>>> grads;
+    PointEvaluation                          e;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           hp_fe_values.reinit(cell);
           const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
           const unsigned int   nq = fv.n_quadrature_points;
-          grad_u.resize(nq);
-          u_val.resize(nq);
-          grad_p.resize(nq);
-          p_val.resize(nq);
-          fv[disp].get_function_gradients(solution_ghosted, grad_u);
-          fv[disp].get_function_values(solution_ghosted, u_val);
-          fv[pres].get_function_values(solution_ghosted, p_val);
-          fv[pres].get_function_gradients(solution_ghosted, grad_p);
+          vals.assign(nq, dealii::Vector<double>(n_comp));
+          grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+          fv.get_function_values(solution_ghosted, vals);
+          fv.get_function_gradients(solution_ghosted, grads);
           const auto          hist = history.get_data(cell);
           double              vol  = 0.;
           std::vector<double> acc(cellv.size(), 0.);
           for (unsigned int q = 0; q < nq; ++q)
             {
-              const PointState s = point_state(grad_u[q],
-                                               u_val[q],
-                                               p_val[q],
-                                               grad_p[q],
-                                               fv.quadrature_point(q)[0],
-                                               hist[q]->phi_s);
-              const double     w = fv.JxW(q);
+              evaluate_point(vals[q],
+                             grads[q],
+                             fv.quadrature_point(q)[0],
+                             hist[q]->phi_s,
+                             false,
+                             e,
+                             is_solid(cell));
+              const double w = fv.JxW(q);
               vol += w;
-              const Tensor<2, 3> sigma = (1. / s.J) * (s.P * transpose(s.F));
-              const Tensor<1, 3> wflux = -(1. / s.J) * (s.F * (s.K * s.grad_p));
-              acc[0] += s.J * w;
-              acc[1] += s.p * w;
+              Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
+              for (unsigned int a = 0; a < 3; ++a)
+                for (unsigned int b = 0; b < 3; ++b)
+                  P[a][b] += e.out[3 * a + b];
+              const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
+              double             p_total = vals[q][dim];
+              for (unsigned int k = 0; k < n_solutes; ++k)
+                p_total += transport.R_theta_Phi * vals[q][dim + 1 + k];
+              acc[0] += e.J * w;
+              acc[1] += p_total * w;
               for (unsigned int k = 0; k < n_sig; ++k)
                 acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
+              // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
+              Tensor<1, 3> W;
+              for (unsigned int a = 0; a < 3; ++a)
+                W[a] = e.out[10 + a];
+              const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
               for (unsigned int d = 0; d < dim; ++d)
                 acc[2 + n_sig + d] += wflux[d] * w;
+              const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+              for (unsigned int k = 0; k < n_solutes; ++k)
+                {
+                  Tensor<1, 3> Jk;
+                  for (unsigned int a = 0; a < 3; ++a)
+                    Jk[a] = e.out[13 + n_solutes + 3 * k + a];
+                  const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
+                  for (unsigned int d = 0; d < dim; ++d)
+                    acc[n_base + k * (dim + 1) + d] += jk[d] * w;
+                  const auto &st = transport.solutes[k];
+                  acc[n_base + k * (dim + 1) + dim] +=
+                    (st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz]) * w;
+                }
             }
           for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
             cellv[k][cell->active_cell_index()] = acc[k] / vol;
           cellv.back()[cell->active_cell_index()] = cell->material_id();
         }
 
-    DataOut<dim> data_out;
-    data_out.attach_dof_handler(dof_handler);
+    // Patches are built here, one per locally owned cell with the values at its vertices, and
+    // written by DataOutBase: DataOut's own vector handling builds a partitioner collectively,
+    // which deadlocked on two ranks in deal.II 9.4 (seen in write_output under mpirun -np 2).
     std::vector<std::string> names(dim, "u");
     names.push_back("p_tilde");
-    std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-    interp.push_back(DataComponentInterpretation::component_is_scalar);
-    data_out.add_data_vector(solution_ghosted, names, DataOut<dim>::type_dof_data, interp);
-    data_out.add_data_vector(cellv[0], "J", DataOut<dim>::type_cell_data);
-    data_out.add_data_vector(cellv[1], "p", DataOut<dim>::type_cell_data);
+    for (const auto &sol : par.solutes.list)
+      names.push_back(sol.name);
+    const std::vector<std::string> axes =
+      axisymmetric ? std::vector<std::string>{"r", "z"} : std::vector<std::string>{"x", "y", "z"};
+    std::vector<std::string> cell_names = {"J", "p"};
     for (unsigned int k = 0; k < n_sig; ++k)
-      data_out.add_data_vector(cellv[2 + k], sig_names[k], DataOut<dim>::type_cell_data);
-    const char *wn3[3] = {"w_x", "w_y", "w_z"};
-    const char *wn2[2] = {"w_r", "w_z"};
+      cell_names.push_back(sig_names[k]);
     for (unsigned int d = 0; d < dim; ++d)
-      data_out.add_data_vector(cellv[2 + n_sig + d],
-                               axisymmetric ? wn2[d] : wn3[d],
-                               DataOut<dim>::type_cell_data);
-    data_out.add_data_vector(cellv.back(), "region", DataOut<dim>::type_cell_data);
-    dealii::Vector<float> subdomain(n_cells);
-    for (auto &s : subdomain)
-      s = tria.locally_owned_subdomain();
-    data_out.add_data_vector(subdomain, "rank", DataOut<dim>::type_cell_data);
-    data_out.build_patches(mapping[0], std::max(1u, par.fe.degree_u));
+      cell_names.push_back("w_" + axes[d]);
+    for (unsigned int k = 0; k < n_solutes; ++k)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          cell_names.push_back("j_" + par.solutes.list[k].name + "_" + axes[d]);
+        cell_names.push_back("d_" + par.solutes.list[k].name + "_zz");
+      }
+    cell_names.push_back("region");
+    cell_names.push_back("rank");
+    names.insert(names.end(), cell_names.begin(), cell_names.end());
+    std::vector<std::tuple<unsigned int,
+                           unsigned int,
+                           std::string,
+                           DataComponentInterpretation::DataComponentInterpretation>>
+      vector_ranges = {{0, dim - 1, "u", DataComponentInterpretation::component_is_part_of_vector}};
+
+    std::vector<DataOutBase::Patch<dim, dim>> patches;
+    {
+      const QTrapezoid<dim> vertices_quadrature; // lexicographic, as the patch's points
+      hp::QCollection<dim>  vq;
+      for (unsigned int i = 0; i < fe.size(); ++i)
+        vq.push_back(vertices_quadrature);
+      hp::FEValues<dim>                   hp_vertex_values(mapping, fe, vq, update_values);
+      std::vector<dealii::Vector<double>> vv;
+      unsigned int                        index = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            hp_vertex_values.reinit(cell);
+            const FEValues<dim> &fv = hp_vertex_values.get_present_fe_values();
+            const unsigned int   nv = fv.n_quadrature_points;
+            vv.assign(nv, dealii::Vector<double>(n_comp));
+            fv.get_function_values(solution_ghosted, vv);
+            DataOutBase::Patch<dim, dim> patch;
+            for (const unsigned int v : cell->vertex_indices())
+              patch.vertices[v] = cell->vertex(v);
+            patch.n_subdivisions = 1;
+            patch.patch_index    = index++;
+            patch.data.reinit(names.size(), nv);
+            for (unsigned int q = 0; q < nv; ++q)
+              {
+                for (unsigned int c = 0; c < n_comp; ++c)
+                  patch.data(c, q) = vv[q][c];
+                for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
+                  patch.data(n_comp + k, q) = cellv[k][cell->active_cell_index()];
+                patch.data(n_comp + cellv.size() - 1, q) = cellv.back()[cell->active_cell_index()];
+                patch.data(n_comp + cellv.size(), q)     = tria.locally_owned_subdomain();
+              }
+            patches.push_back(std::move(patch));
+          }
+    }
+    DataOutBase::VtkFlags flags;
+    flags.time = time;
 
     const unsigned int rank   = Utilities::MPI::this_mpi_process(mpi);
     const unsigned int nranks = Utilities::MPI::n_mpi_processes(mpi);
     const std::string  base   = "solution-" + Utilities::int_to_string(step, 5);
     {
       std::ostringstream s;
-      data_out.write_vtu(s);
+      DataOutBase::write_vtu(patches, names, vector_ranges, flags, s);
       write_atomically(par.output.directory + "/" + base + "." + Utilities::int_to_string(rank, 4) +
                          ".vtu",
                        s.str());
@@ -1356,7 +1858,7 @@ namespace thrombosim
         for (unsigned int r = 0; r < nranks; ++r)
           pieces.push_back(base + "." + Utilities::int_to_string(r, 4) + ".vtu");
         std::ostringstream s;
-        data_out.write_pvtu_record(s, pieces);
+        DataOutBase::write_pvtu_record(s, pieces, names, vector_ranges, flags);
         write_atomically(par.output.directory + "/" + base + ".pvtu", s.str());
         pvd_records.emplace_back(time, base + ".pvtu");
         std::ostringstream pvd;
@@ -1523,7 +2025,8 @@ namespace thrombosim
       }
     // Per field-pair block, so that a small block (the dt-scaled flow terms) is held to the
     // same relative standard as the stiffness.
-    double kmax[n_fields][n_fields] = {}, err[n_fields][n_fields] = {};
+    std::vector<std::vector<double>> kmax(n_fields, std::vector<double>(n_fields, 0.)),
+      err(n_fields, std::vector<double>(n_fields, 0.));
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int j = 0; j < n; ++j)
         {

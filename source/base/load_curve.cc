@@ -12,9 +12,13 @@ namespace thrombosim
   {
     if (points.empty())
       throw InputError("a load curve needs at least one point");
+    // Times increase; one repeated time is a jump (the later value holds from that time on).
     for (std::size_t i = 1; i < points.size(); ++i)
-      if (!(points[i].first > points[i - 1].first))
-        throw InputError("load curve times must increase strictly; found " +
+      if (points[i].first < points[i - 1].first ||
+          (i >= 2 && points[i].first == points[i - 1].first &&
+           points[i - 1].first == points[i - 2].first))
+        throw InputError("load curve times must increase (a time may repeat once, for a "
+                         "jump); found " +
                          std::to_string(points[i - 1].first) + " then " +
                          std::to_string(points[i].first));
   }
@@ -26,18 +30,23 @@ namespace thrombosim
       return 1.;
     if (t <= points.front().first)
       return points.front().second;
-    if (t >= points.back().first)
+    if (t > points.back().first)
       return points.back().second;
-    const auto   hi = std::upper_bound(points.begin(),
+    // First point at or after t; at a jump time this is the earlier value (left-continuous:
+    // a switch at t1 acts on the steps after t1).
+    const auto hi = std::lower_bound(points.begin(),
                                      points.end(),
                                      t,
-                                     [](const double a, const std::pair<double, double> &p) {
-                                       return a < p.first;
+                                     [](const std::pair<double, double> &p, const double a) {
+                                       return p.first < a;
                                      });
+    if (hi->first == t)
+      return hi->second;
     const auto   lo = hi - 1;
     const double s  = (t - lo->first) / (hi->first - lo->first);
     return (1. - s) * lo->second + s * hi->second;
   }
+
 
   std::vector<double>
   LoadCurve::breakpoints() const

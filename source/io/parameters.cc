@@ -4,6 +4,7 @@
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/parameters.h>
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -101,7 +102,7 @@ namespace thrombosim
   } // namespace
 
   void
-  declare_parameters(ParameterHandler &prm)
+  declare_parameters(ParameterHandler &prm, const std::vector<std::string> &solute_names)
   {
     catalog().clear();
     section_path().clear();
@@ -144,11 +145,73 @@ namespace thrombosim
             "0",
             Double(0, 0.4),
             "Random vertex displacement as a fraction of the cell size (tests).");
+    declare(prm,
+            "Region boxes",
+            "",
+            Anything(),
+            "Material ids by box 'id: xmin xmax ymin ymax [zmin zmax]; ...' [mm]: cells whose "
+            "centre lies inside get the id (later boxes win). Gmsh meshes carry their own.");
+    declare(prm,
+            "Solid regions",
+            "",
+            Anything(),
+            "Material ids whose cells are solid only (displacement, no fluid or solutes: a "
+            "vessel wall). Their interface with the mixture is impermeable.");
+    declare(prm,
+            "Interface id",
+            "100",
+            Integer(0, 255),
+            "A boundary id that names the mixture/solid interface in 'Boundary "
+            "conditions/Concentration' (e.g. cells entering from the wall).");
     leave(prm);
 
     enter(prm, "Finite element");
     declare(prm, "Displacement degree", "2", Integer(1, 4), "Polynomial degree of u.");
     declare(prm, "Pressure degree", "1", Integer(1, 4), "Polynomial degree of p-tilde.");
+    declare(prm, "Concentration degree", "1", Integer(1, 4), "Polynomial degree of each solute.");
+    leave(prm);
+
+    enter(prm, "Solutes");
+    declare(prm,
+            "Names",
+            "",
+            Anything(),
+            "Comma-separated solute names (e.g. plasmin, fibroblast); each gets a subsection "
+            "'Solutes/<name>' and an unknown effective concentration. Empty: no solutes.");
+    declare(prm, "Gas constant", "8.314e-6", Double(0, inf), "R [N mm/(nmol K)].");
+    declare(
+      prm, "Temperature", "310", Double(0, inf), "theta [K]; 0 switches the osmotic terms off.");
+    declare(prm, "Osmotic coefficient", "1", Double(0, inf), "Phi [-].");
+    for (const std::string &name : solute_names)
+      {
+        enter(prm, name);
+        declare(prm, "Molar mass", "80", Double(0, inf), "M [kDa = ug/nmol] (Table 1: 80).");
+        declare(prm, "d0", "0", Double(0, inf), "d0 of d = d0 I + d1 J^-2 b [mm^2/s] (eq. 17).");
+        declare(prm, "d1", "0", Double(0, inf), "d1 [mm^2/s] (eq. 17).");
+        declare(prm,
+                "Diffusivity law",
+                "J^-2 b",
+                Selection("J^-2 b|isochoric"),
+                "d = d0 I + d1 J^-2 b (eq. 17 as printed) or d0 I + d1 J^-2/3 b.");
+        declare(prm,
+                "Free diffusivity",
+                "0",
+                Double(0, inf),
+                "d_free [mm^2/s]; 0 means d0 + d1, the reference-state value (MODEL.md 2).");
+        declare(prm, "Initial concentration", "0", Double(0, inf), "c at t = 0 [nmol/mm^3].");
+        declare(prm,
+                "Initial concentration by region",
+                "",
+                Anything(),
+                "Per material id 'id value; ...' [nmol/mm^3], overriding the uniform value in "
+                "those regions' cells (a shared node takes the value of the region listed last).");
+        declare(prm,
+                "Held fixed",
+                "false",
+                Bool(),
+                "Keep c at its initial value everywhere (the homogeneous scenarios).");
+        leave(prm);
+      }
     leave(prm);
 
     enter(prm, "Material");
@@ -160,6 +223,19 @@ namespace thrombosim
     enter(prm, "Ground substance");
     declare(prm, "mu", "0.0038", Double(0, inf), "Shear modulus mu [MPa] (Table 1).");
     declare(prm, "lambda", "0.058", Double(0, inf), "Lame parameter lambda [MPa] (Table 1).");
+    leave(prm);
+    enter(prm, "Solid region");
+    declare(prm,
+            "mu",
+            "0.1",
+            Double(0, inf),
+            "Shear modulus of the solid-only regions [MPa] (Table 1 wall: 0.1).");
+    declare(prm,
+            "lambda",
+            "0.4",
+            Double(0, inf),
+            "Lame parameter of the solid-only regions [MPa] (compressible neo-Hookean; the "
+            "paper's nearly incompressible wall needs the locking-free wall of a later issue).");
     leave(prm);
     enter(prm, "Permeability");
     declare(prm,
@@ -200,7 +276,8 @@ namespace thrombosim
             "Residual tolerance",
             "1e-8",
             Double(0, 1),
-            "Per field: residual norm relative to the step's first iteration.");
+            "Per field: residual norm relative to the largest residual of the run so far "
+            "(the first two iterations of each step count).");
     declare(prm,
             "Update tolerance",
             "1e-8",
@@ -254,6 +331,18 @@ namespace thrombosim
             Anything(),
             "Prescribed effective fluid pressure p-tilde 'id value [curve]; ...' [MPa]; "
             "0 = free draining.");
+    declare(prm,
+            "Concentration",
+            "",
+            Anything(),
+            "Prescribed concentration 'id solute value [curve]; ...' [nmol/mm^3]; a curve "
+            "that is 0 switches it off (no flux then). Unlisted boundaries: no solute flux.");
+    declare(prm,
+            "Solute flux",
+            "",
+            Anything(),
+            "Prescribed outward referential solute flux 'id solute value [curve]; ...' "
+            "[nmol/(mm^2 s)].");
     declare(prm,
             "Fluid flux",
             "",
@@ -316,11 +405,71 @@ namespace thrombosim
     p.mesh.axial_cells  = prm.get_integer("Axial cells");
     p.mesh.refinements  = prm.get_integer("Global refinements");
     p.mesh.distortion   = prm.get_double("Distortion");
+    for (const std::string &entry : split(prm.get("Region boxes"), ';'))
+      {
+        const auto colon = entry.find(':');
+        if (colon == std::string::npos)
+          throw InputError("Mesh/Region boxes: entry '" + entry +
+                           "' must read 'id: xmin xmax ymin ymax [zmin zmax]'");
+        const auto id = parse_numbers(entry.substr(0, colon), "Mesh/Region boxes id");
+        const auto v  = parse_numbers(entry.substr(colon + 1), "Mesh/Region boxes");
+        if (id.size() != 1 || id[0] < 0 || id[0] > 255 || (v.size() != 4 && v.size() != 6))
+          throw InputError("Mesh/Region boxes: entry '" + entry +
+                           "' needs an id 0..255 and 4 (2D) or 6 (3D) bounds");
+        Parameters::Mesh::RegionBox box;
+        box.id = static_cast<unsigned int>(id[0]);
+        for (unsigned int d = 0; d < v.size() / 2; ++d)
+          {
+            box.lo[d] = v[2 * d];
+            box.hi[d] = v[2 * d + 1];
+          }
+        p.mesh.region_boxes.push_back(box);
+      }
+    for (const double id : parse_numbers(prm.get("Solid regions"), "Mesh/Solid regions"))
+      p.mesh.solid_regions.push_back(static_cast<unsigned int>(id));
+    p.mesh.interface_id = prm.get_integer("Interface id");
     prm.leave_subsection();
 
     prm.enter_subsection("Finite element");
     p.fe.degree_u = prm.get_integer("Displacement degree");
     p.fe.degree_p = prm.get_integer("Pressure degree");
+    p.fe.degree_c = prm.get_integer("Concentration degree");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Solutes");
+    p.solutes.gas_constant        = prm.get_double("Gas constant");
+    p.solutes.temperature         = prm.get_double("Temperature");
+    p.solutes.osmotic_coefficient = prm.get_double("Osmotic coefficient");
+    for (const std::string &name : split(prm.get("Names"), ','))
+      {
+        Parameters::Solute sol;
+        sol.name = name;
+        prm.enter_subsection(name);
+        sol.molar_mass = prm.get_double("Molar mass");
+        sol.d0         = prm.get_double("d0");
+        sol.d1         = prm.get_double("d1");
+        sol.isochoric  = prm.get("Diffusivity law") == "isochoric";
+        sol.d_free     = prm.get_double("Free diffusivity");
+        if (sol.d_free == 0.)
+          sol.d_free = sol.d0 + sol.d1;
+        sol.initial = prm.get_double("Initial concentration");
+        for (const std::string &entry : split(prm.get("Initial concentration by region"), ';'))
+          {
+            const auto v =
+              parse_numbers(entry, "Solutes/" + name + "/Initial concentration by region");
+            if (v.size() != 2 || v[0] < 0 || v[0] > 255 || v[1] < 0)
+              throw InputError("Solutes/" + name + "/Initial concentration by region: entry '" +
+                               entry + "' must read 'id value' with id 0..255 and value >= 0");
+            sol.initial_by_region.emplace_back(static_cast<unsigned int>(v[0]), v[1]);
+          }
+        sol.held_fixed = prm.get_bool("Held fixed");
+        prm.leave_subsection();
+        if (!(sol.d_free > 0.) && !sol.held_fixed)
+          throw InputError("Solutes/" + name + ": d0 + d1 (or Free diffusivity) must be positive");
+        if (!(sol.d_free > 0.))
+          sol.d_free = 1.;
+        p.solutes.list.push_back(sol);
+      }
     prm.leave_subsection();
 
     prm.enter_subsection("Material");
@@ -328,6 +477,10 @@ namespace thrombosim
     prm.enter_subsection("Ground substance");
     p.material.mu     = prm.get_double("mu");
     p.material.lambda = prm.get_double("lambda");
+    prm.leave_subsection();
+    prm.enter_subsection("Solid region");
+    p.solid_region.mu     = prm.get_double("mu");
+    p.solid_region.lambda = prm.get_double("lambda");
     prm.leave_subsection();
     prm.enter_subsection("Permeability");
     p.material.permeability_law = prm.get("Law");
@@ -371,6 +524,19 @@ namespace thrombosim
     p.bc.pressure       = parse_entries(prm.get("Pressure"), "Pressure", false);
     p.bc.fluid_pressure = parse_entries(prm.get("Fluid pressure"), "Fluid pressure", false);
     p.bc.fluid_flux     = parse_entries(prm.get("Fluid flux"), "Fluid flux", false);
+    p.bc.concentration  = parse_entries(prm.get("Concentration"), "Concentration", true);
+    p.bc.solute_flux    = parse_entries(prm.get("Solute flux"), "Solute flux", true);
+    for (const auto *list : {&p.bc.concentration, &p.bc.solute_flux})
+      for (const BoundaryEntry &e : *list)
+        {
+          bool known = false;
+          for (const auto &sol : p.solutes.list)
+            known = known || sol.name == e.component;
+          if (!known)
+            throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
+                             " names solute '" + e.component +
+                             "', which 'Solutes/Names' does not list");
+        }
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
@@ -425,9 +591,51 @@ namespace thrombosim
   parameter_descriptions()
   {
     ParameterHandler prm;
-    declare_parameters(prm);
+    declare_parameters(prm, {"<name>"});
     return catalog();
   }
+
+  namespace
+  {
+    /** The solute names, read first so that their subsections can be declared. */
+    std::vector<std::string>
+    solute_names(const std::string              &file_or_text,
+                 const bool                      is_text,
+                 const std::vector<std::string> &overrides)
+    {
+      ParameterHandler pre;
+      pre.enter_subsection("Solutes");
+      pre.declare_entry("Names", "", Anything());
+      pre.leave_subsection();
+      if (is_text)
+        pre.parse_input_from_string(file_or_text, "", true);
+      else
+        {
+          std::ifstream in(file_or_text);
+          if (!in)
+            throw InputError("cannot open parameter file '" + file_or_text + "'");
+          pre.parse_input(in, file_or_text, "", true);
+        }
+      pre.enter_subsection("Solutes");
+      std::string names = pre.get("Names");
+      pre.leave_subsection();
+      for (const std::string &o : overrides)
+        if (trim(o.substr(0, o.find('='))) == "Solutes/Names" && o.find('=') != std::string::npos)
+          names = o.substr(o.find('=') + 1);
+      std::vector<std::string> out = split(names, ',');
+      for (std::size_t i = 0; i < out.size(); ++i)
+        {
+          for (const char c : out[i])
+            if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+              throw InputError("Solutes/Names: '" + out[i] +
+                               "' is not a valid name (letters, digits, _)");
+          for (std::size_t j = 0; j < i; ++j)
+            if (out[i] == out[j])
+              throw InputError("Solutes/Names: '" + out[i] + "' is listed twice");
+        }
+      return out;
+    }
+  } // namespace
 
   Parameters
   read_parameters(ParameterHandler               &prm,
@@ -435,10 +643,10 @@ namespace thrombosim
                   const bool                      is_text,
                   const std::vector<std::string> &overrides)
   {
-    declare_parameters(prm);
     const std::string where = is_text ? std::string("parameter text") : file_or_text;
     try
       {
+        declare_parameters(prm, solute_names(file_or_text, is_text, overrides));
         if (is_text)
           prm.parse_input_from_string(file_or_text, "parameter text");
         else

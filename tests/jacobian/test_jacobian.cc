@@ -118,3 +118,145 @@ TEST(Jacobian, LinearElements)
   std::cout << "3D Q1/Q1: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
   EXPECT_LT(e, 1e-6);
 }
+
+namespace
+{
+  // Two solutes with strain-dependent diffusivities, large concentrations (so that the osmotic
+  // terms are of the size of the mechanical ones), a flow, prescribed concentrations and a
+  // solute flux: every u-p-c coupling block is non-zero.
+  const char *solutes = R"(
+subsection Solutes
+  set Names = a, b
+  set Temperature = 3000
+  subsection a
+    set d0 = 2e-2
+    set d1 = 3e-2
+    set Initial concentration = 0.5
+  end
+  subsection b
+    set d0 = 1e-2
+    set d1 = 2e-2
+    set Diffusivity law = isochoric
+    set Free diffusivity = 0.05
+    set Initial concentration = 0.2
+  end
+end
+subsection Boundary conditions
+  set Concentration = 5 a 1.0 ramp; 4 b 0.6
+  set Solute flux = 1 a 0.01 ramp
+end
+)";
+} // namespace
+
+// Requirement: with two solutes (osmotic coupling, advection, strain-dependent diffusivity of
+// both laws) the 3D Jacobian equals central finite differences in every field block to 1e-6.
+TEST(Jacobian, ThreeDimensionalWithSolutes)
+{
+  const double e = jacobian_error_text(std::string(case_3d) + solutes, {}, 2, 0.05);
+  std::cout << "3D, two solutes: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
+  EXPECT_LT(e, 1e-6);
+}
+
+// Requirement: the same in axisymmetry.
+TEST(Jacobian, AxisymmetricWithSolutes)
+{
+  const char       *case_axi = R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = annulus
+  set Inner radius = 0.3
+  set Outer radius = 1.0
+  set Length = 1.0
+  set Radial cells = 2
+  set Axial cells = 2
+  set Distortion = 0.25
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.3
+    set lambda = 0.5
+  end
+  subsection Permeability
+    set p0 = 0.02
+    set p1 = 0.05
+  end
+end
+subsection Time
+  set End time = 10
+  set Initial step = 0.5
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 1 1
+end
+subsection Boundary conditions
+  set Displacement = 2 z 0; 3 z -0.1 ramp
+  set Pressure = 0 0.05 ramp; 1 0.02 ramp
+  set Fluid pressure = 1 0; 0 0.03 ramp
+end
+)";
+  const std::string sol =
+    std::string(solutes).replace(std::string(solutes).find("5 a 1.0 ramp; 4 b 0.6"),
+                                 21,
+                                 "3 a 1.0 ramp; 2 b 0.6");
+  const double e = jacobian_error_text(std::string(case_axi) + sol, {}, 2, 0.05);
+  std::cout << "axisymmetric, two solutes: max over blocks |K - K_FD| / max |K| = " << e
+            << std::endl;
+  EXPECT_LT(e, 1e-6);
+}
+
+// Requirement: the Jacobian is exact on the cells of a mixture/solid interface too (a solid-only
+// region beside a mixture with solutes, axisymmetric, distorted cells).
+TEST(Jacobian, RegionInterfaceWithSolutes)
+{
+  const char  *case_regions = R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = box
+  set Box size = 0.7, 0.6
+  set Box subdivisions = 3, 2
+  set Distortion = 0.2
+  set Region boxes = 1: 0.45 0.7 0 0.6
+  set Solid regions = 1
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.3
+    set lambda = 0.5
+  end
+  subsection Permeability
+    set p0 = 0.02
+    set p1 = 0.05
+  end
+end
+subsection Solutes
+  set Names = a
+  set Temperature = 3000
+  subsection a
+    set d0 = 2e-2
+    set d1 = 3e-2
+    set Initial concentration = 0.5
+  end
+end
+subsection Time
+  set End time = 10
+  set Initial step = 0.5
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 1 1
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Pressure = 3 0.05 ramp
+  set Fluid pressure = 3 0
+  set Concentration = 3 a 1.0 ramp; 100 a 0.8 ramp
+end
+)";
+  const double e            = jacobian_error_text(case_regions, {}, 2, 0.05);
+  std::cout << "region interface, one solute: max over blocks |K - K_FD| / max |K| = " << e
+            << std::endl;
+  EXPECT_LT(e, 1e-6);
+}

@@ -291,7 +291,8 @@ end
 }
 
 // Requirement: two MPI ranks give the one-rank answer to solver tolerance (1e-9 relative to
-// each column's magnitude; the direct solver's round-off depends on the dof numbering).
+// each column's magnitude; the direct solver's round-off depends on the dof numbering), with a
+// solute, deformation, flow and a solid-only region; both write their VTU series.
 TEST(Parallel, TwoRanksMatchOne)
 {
   const fs::path d = scratch("mpi");
@@ -300,6 +301,8 @@ subsection Mesh
   set Type = box
   set Box size = 1, 1, 1
   set Box subdivisions = 2, 2, 3
+  set Region boxes = 1: 0 1 0.5 1 0 1
+  set Solid regions = 1
 end
 subsection Material
   subsection Ground substance
@@ -319,15 +322,23 @@ end
 subsection Load curves
   set Curves = ramp: 0 0, 10 1
 end
+subsection Solutes
+  set Names = pl
+  subsection pl
+    set d0 = 1e-3
+    set d1 = 1e-3
+    set Initial concentration = 1e-3
+  end
+end
 subsection Boundary conditions
   set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x 0.1 ramp
   set Pressure = 5 0.01 ramp
   set Fluid pressure = 5 0; 3 0
+  set Concentration = 5 pl 2.5e-3
 end
 subsection Output
   set Probes = a: 0.3 0.4 0.9; b: 0.9 0.1 0.2
   set Boundary reports = 1, 4, 5
-  set VTU = false
 end
 )");
   // This test process has initialised MPI itself, and its environment would make a child
@@ -345,7 +356,9 @@ end
                              clean + "mpirun -np 2 ");
   ASSERT_EQ(two.status, 0) << two.err;
   EXPECT_NE(read_text((d / "np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
-  for (const std::string f : {"probes.csv", "boundaries.csv"})
+  EXPECT_TRUE(fs::exists(d / "np2" / "solution-00000.0001.vtu"));
+  EXPECT_TRUE(fs::exists(d / "np2" / "solution.pvd"));
+  for (const std::string f : {"probes.csv", "boundaries.csv", "amounts.csv"})
     {
       auto parse = [](const std::string &text) {
         std::vector<std::vector<double>> rows;

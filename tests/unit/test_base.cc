@@ -18,8 +18,16 @@ TEST(LoadCurve, InterpolatesAndHolds)
   EXPECT_DOUBLE_EQ(r.get("pulse").value(1.5), 1.);
   EXPECT_DOUBLE_EQ(r.get("").value(3.), 1.);
   EXPECT_THROW(r.get("missing"), InputError);
+  // A repeated time is a jump, left-continuous: off up to and at t = 7, on after it.
+  LoadCurveRegistry j;
+  j.parse("on: 0 0, 7 0, 7 1");
+  EXPECT_DOUBLE_EQ(j.get("on").value(6.999), 0.);
+  EXPECT_DOUBLE_EQ(j.get("on").value(7.), 0.);
+  EXPECT_DOUBLE_EQ(j.get("on").value(7.001), 1.);
+  EXPECT_DOUBLE_EQ(j.get("on").value(100.), 1.);
   LoadCurveRegistry bad;
-  EXPECT_THROW(bad.parse("x: 0 0, 0 1"), InputError);
+  EXPECT_THROW(bad.parse("x: 0 0, 0 1, 0 2"), InputError);
+  EXPECT_THROW(bad.parse("w: 1 0, 0 1"), InputError);
   EXPECT_THROW(bad.parse("y 0 0"), InputError);
   EXPECT_THROW(bad.parse("z: 0 a"), InputError);
 }

@@ -19,7 +19,9 @@ namespace thrombosim
     /** The constant curve f = 1. */
     LoadCurve() = default;
 
-    /** @p points sorted by strictly increasing time. */
+    /** @p points sorted by time; a time given twice is a jump, left-continuous: the first
+     *  value holds at that time, the second after it ("on: 0 0, 7 0, 7 1" acts from the
+     *  first step after t = 7). */
     explicit LoadCurve(std::vector<std::pair<double, double>> points);
 
     double

@@ -53,13 +53,52 @@ namespace thrombosim
       unsigned int              axial_cells  = 4;
       unsigned int              refinements  = 0;
       double                    distortion   = 0.;
+      /** Material ids set by box: (id, lower corner, upper corner), applied to cell centres. */
+      struct RegionBox
+      {
+        unsigned int          id = 0;
+        std::array<double, 3> lo{{0., 0., 0.}}, hi{{0., 0., 0.}};
+      };
+      std::vector<RegionBox>    region_boxes;
+      std::vector<unsigned int> solid_regions;      // material ids with u only (a vessel wall)
+      unsigned int              interface_id = 100; // names the mixture/solid interface
     } mesh;
+
+    /** The solid-only regions' material: compressible neo-Hookean. */
+    struct SolidRegion
+    {
+      double mu     = 0.1;
+      double lambda = 0.4;
+    } solid_region;
 
     struct FiniteElement
     {
       unsigned int degree_u = 2;
       unsigned int degree_p = 1;
+      unsigned int degree_c = 1;
     } fe;
+
+    /** One solute (MODEL.md sections 1, 2, 5). */
+    struct Solute
+    {
+      std::string name;
+      double      molar_mass = 80.;   // kDa = ug/nmol
+      double      d0         = 0.;    // mm^2/s
+      double      d1         = 0.;    // mm^2/s
+      bool        isochoric  = false; // d = d0 I + d1 J^-2/3 b instead of J^-2 b
+      double      d_free     = 0.;    // mm^2/s; 0 on input means d0 + d1
+      double      initial    = 0.;    // nmol/mm^3
+      std::vector<std::pair<unsigned int, double>> initial_by_region; // (material id, c)
+      bool held_fixed = false; // c = initial everywhere, always
+    };
+
+    struct Solutes
+    {
+      std::vector<Solute> list;
+      double              gas_constant        = 8.314e-6; // N mm/(nmol K)
+      double              temperature         = 310.;     // K
+      double              osmotic_coefficient = 1.;
+    } solutes;
 
     struct Material
     {
@@ -108,6 +147,8 @@ namespace thrombosim
       std::vector<BoundaryEntry> pressure;
       std::vector<BoundaryEntry> fluid_pressure;
       std::vector<BoundaryEntry> fluid_flux;
+      std::vector<BoundaryEntry> concentration; // component = solute name
+      std::vector<BoundaryEntry> solute_flux;   // component = solute name
     } bc;
 
     struct Output
@@ -137,9 +178,9 @@ namespace thrombosim
   std::vector<ParameterDescription>
   parameter_descriptions();
 
-  /** Declares every parameter of thrombosim in @p prm. */
+  /** Declares every parameter of thrombosim in @p prm, with a subsection per solute. */
   void
-  declare_parameters(dealii::ParameterHandler &prm);
+  declare_parameters(dealii::ParameterHandler &prm, const std::vector<std::string> &solutes = {});
 
   /** Reads the values back; throws InputError on malformed list entries. */
   Parameters
