@@ -288,6 +288,14 @@ namespace thrombosim
     newton(NewtonHistory &hist);
     void
     commit_history();
+    /**
+     * Evaluates the converged solution at every quadrature point of the locally owned cells
+     * that @p select accepts and calls point(cell, fv, q, values, e, history) there, then
+     * cell_done(cell) after each cell. The one loop behind history, amounts and output.
+     */
+    template <typename Select, typename Point, typename CellDone>
+    void
+    for_each_point(const Select &select, const Point &point, const CellDone &cell_done);
     void
     write_output(const unsigned int step);
     void
@@ -1416,19 +1424,23 @@ namespace thrombosim
   }
 
   template <int dim>
+  template <typename Select, typename Point, typename CellDone>
   void
-  MixtureProblem<dim>::commit_history()
+  MixtureProblem<dim>::for_each_point(const Select   &select,
+                                      const Point    &point,
+                                      const CellDone &cell_done)
   {
     hp::FEValues<dim>                        hp_fe_values(mapping,
                                    fe,
                                    quadrature,
-                                   update_values | update_gradients | update_quadrature_points);
+                                   update_values | update_gradients | update_quadrature_points |
+                                     update_JxW_values);
     const unsigned int                       n_comp = dim + 1 + n_solutes;
     std::vector<dealii::Vector<double>>      vals;
     std::vector<std::vector<Tensor<1, dim>>> grads;
     PointEvaluation                          e;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && select(cell))
         {
           hp_fe_values.reinit(cell);
           const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
@@ -1447,14 +1459,32 @@ namespace thrombosim
                              false,
                              e,
                              is_solid(cell));
-              hist[q]->J_n          = e.J;
-              hist[q]->phi_s_n      = hist[q]->phi_s;
-              hist[q]->storage_n[0] = e.out[9];
-              for (unsigned int k = 0; k < n_solutes; ++k)
-                hist[q]->storage_n[1 + k] = e.out[13 + k];
+              point(cell, fv, q, vals[q], e, *hist[q]);
             }
+          cell_done(cell);
         }
   }
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::commit_history()
+  {
+    for_each_point([](const auto &) { return true; },
+                   [&](const auto &,
+                       const auto &,
+                       unsigned int,
+                       const auto &,
+                       const PointEvaluation &e,
+                       PointHistory          &h) {
+                     h.J_n          = e.J;
+                     h.phi_s_n      = h.phi_s;
+                     h.storage_n[0] = e.out[9];
+                     for (unsigned int k = 0; k < n_solutes; ++k)
+                       h.storage_n[1 + k] = e.out[13 + k];
+                   },
+                   [](const auto &) {});
+  }
+
 
 
   template <int dim>
@@ -1560,53 +1590,31 @@ namespace thrombosim
     const unsigned int  n_per    = 1 + n_solutes;
     const unsigned int  n_groups = mixture_ids.size() > 1 ? 1 + mixture_ids.size() : 1;
     std::vector<double> amounts(n_per * n_groups, 0.);
-    {
-      hp::FEValues<dim>                        hp_fe_values(mapping,
-                                     fe,
-                                     quadrature,
-                                     update_values | update_gradients | update_quadrature_points |
-                                       update_JxW_values);
-      std::vector<dealii::Vector<double>>      vals;
-      std::vector<std::vector<Tensor<1, dim>>> grads;
-      PointEvaluation                          e;
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned() && !is_solid(cell)) // the mixture's amounts only
-          {
-            hp_fe_values.reinit(cell);
-            const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
-            const unsigned int   nq = fv.n_quadrature_points;
-            vals.assign(nq, dealii::Vector<double>(n_comp));
-            grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
-            fv.get_function_values(solution_ghosted, vals);
-            fv.get_function_gradients(solution_ghosted, grads);
-            const auto hist = history.get_data(cell);
-            for (unsigned int q = 0; q < nq; ++q)
-              {
-                const double w = fv.JxW(q) * weight(fv.quadrature_point(q));
-                evaluate_point(vals[q],
-                               grads[q],
-                               fv.quadrature_point(q)[0],
-                               hist[q]->phi_s,
-                               false,
-                               e,
-                               is_solid(cell));
-                const unsigned int g =
-                  n_groups == 1 ?
-                    0 :
-                    1 + (std::find(mixture_ids.begin(), mixture_ids.end(), cell->material_id()) -
-                         mixture_ids.begin());
-                // The total (group 0), and the region's own group when there are several.
-                const unsigned int groups[2] = {0u, g};
-                for (unsigned int k = 0; k < (g > 0 ? 2u : 1u); ++k)
-                  {
-                    amounts[groups[k] * n_per] += e.out[9] * w;
-                    for (unsigned int s = 0; s < n_solutes; ++s)
-                      amounts[groups[k] * n_per + 1 + s] += e.out[13 + s] * w;
-                  }
-              }
-          }
-      Utilities::MPI::sum(amounts, mpi, amounts);
-    }
+    for_each_point([&](const auto &cell) { return !is_solid(cell); }, // the mixture's amounts only
+                   [&](const auto        &cell,
+                       const auto        &fv,
+                       const unsigned int q,
+                       const auto &,
+                       const PointEvaluation &e,
+                       const PointHistory &) {
+                     const double       w = fv.JxW(q) * weight(fv.quadrature_point(q));
+                     const unsigned int g =
+                       n_groups == 1 ?
+                         0 :
+                         1 +
+                           (std::find(mixture_ids.begin(), mixture_ids.end(), cell->material_id()) -
+                            mixture_ids.begin());
+                     // The total (group 0), and the region's own group when there are several.
+                     const unsigned int groups[2] = {0u, g};
+                     for (unsigned int k = 0; k < (g > 0 ? 2u : 1u); ++k)
+                       {
+                         amounts[groups[k] * n_per] += e.out[9] * w;
+                         for (unsigned int s = 0; s < n_solutes; ++s)
+                           amounts[groups[k] * n_per + 1 + s] += e.out[13 + s] * w;
+                       }
+                   },
+                   [](const auto &) {});
+    Utilities::MPI::sum(amounts, mpi, amounts);
 
     if (summary.probes.columns.empty())
       {
@@ -1701,78 +1709,60 @@ namespace thrombosim
     const unsigned int n_cells = tria.n_active_cells();
     const unsigned int n_comp  = dim + 1 + n_solutes;
     // J, p, sigma (6), w (dim), per solute: j (dim), d_zz; then region.
-    const unsigned int                       n_base = 2 + n_sig + dim;
-    std::vector<dealii::Vector<float>>       cellv(n_base + n_solutes * (dim + 1) + 1,
+    const unsigned int                 n_base = 2 + n_sig + dim;
+    std::vector<dealii::Vector<float>> cellv(n_base + n_solutes * (dim + 1) + 1,
                                              dealii::Vector<float>(n_cells));
-    hp::FEValues<dim>                        hp_fe_values(mapping,
-                                   fe,
-                                   quadrature,
-                                   update_values | update_gradients | update_quadrature_points |
-                                     update_JxW_values);
-    std::vector<dealii::Vector<double>>      vals;
-    std::vector<std::vector<Tensor<1, dim>>> grads;
-    PointEvaluation                          e;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          hp_fe_values.reinit(cell);
-          const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
-          const unsigned int   nq = fv.n_quadrature_points;
-          vals.assign(nq, dealii::Vector<double>(n_comp));
-          grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
-          fv.get_function_values(solution_ghosted, vals);
-          fv.get_function_gradients(solution_ghosted, grads);
-          const auto          hist = history.get_data(cell);
-          double              vol  = 0.;
-          std::vector<double> acc(cellv.size(), 0.);
-          for (unsigned int q = 0; q < nq; ++q)
-            {
-              evaluate_point(vals[q],
-                             grads[q],
-                             fv.quadrature_point(q)[0],
-                             hist[q]->phi_s,
-                             false,
-                             e,
-                             is_solid(cell));
-              const double w = fv.JxW(q);
-              vol += w;
-              Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
-              for (unsigned int a = 0; a < 3; ++a)
-                for (unsigned int b = 0; b < 3; ++b)
-                  P[a][b] += e.out[3 * a + b];
-              const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
-              double             p_total = vals[q][dim];
-              for (unsigned int k = 0; k < n_solutes; ++k)
-                p_total += transport.R_theta_Phi * vals[q][dim + 1 + k];
-              acc[0] += e.J * w;
-              acc[1] += p_total * w;
-              for (unsigned int k = 0; k < n_sig; ++k)
-                acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
-              // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
-              Tensor<1, 3> W;
-              for (unsigned int a = 0; a < 3; ++a)
-                W[a] = e.out[10 + a];
-              const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
-              for (unsigned int d = 0; d < dim; ++d)
-                acc[2 + n_sig + d] += wflux[d] * w;
-              const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
-              for (unsigned int k = 0; k < n_solutes; ++k)
-                {
-                  Tensor<1, 3> Jk;
-                  for (unsigned int a = 0; a < 3; ++a)
-                    Jk[a] = e.out[13 + n_solutes + 3 * k + a];
-                  const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
-                  for (unsigned int d = 0; d < dim; ++d)
-                    acc[n_base + k * (dim + 1) + d] += jk[d] * w;
-                  const auto &st = transport.solutes[k];
-                  acc[n_base + k * (dim + 1) + dim] +=
-                    (st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz]) * w;
-                }
-            }
-          for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
-            cellv[k][cell->active_cell_index()] = acc[k] / vol;
-          cellv.back()[cell->active_cell_index()] = cell->material_id();
-        }
+    double                             vol = 0.;
+    std::vector<double>                acc(cellv.size(), 0.);
+    for_each_point([](const auto &) { return true; },
+                   [&](const auto &,
+                       const auto            &fv,
+                       const unsigned int     q,
+                       const auto            &v,
+                       const PointEvaluation &e,
+                       const PointHistory &) {
+                     const double w = fv.JxW(q);
+                     vol += w;
+                     Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
+                     for (unsigned int a = 0; a < 3; ++a)
+                       for (unsigned int b = 0; b < 3; ++b)
+                         P[a][b] += e.out[3 * a + b];
+                     const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
+                     double             p_total = v[dim];
+                     for (unsigned int k = 0; k < n_solutes; ++k)
+                       p_total += transport.R_theta_Phi * v[dim + 1 + k];
+                     acc[0] += e.J * w;
+                     acc[1] += p_total * w;
+                     for (unsigned int k = 0; k < n_sig; ++k)
+                       acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
+                     // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
+                     Tensor<1, 3> W;
+                     for (unsigned int a = 0; a < 3; ++a)
+                       W[a] = e.out[10 + a];
+                     const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
+                     for (unsigned int d = 0; d < dim; ++d)
+                       acc[2 + n_sig + d] += wflux[d] * w;
+                     const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+                     for (unsigned int k = 0; k < n_solutes; ++k)
+                       {
+                         Tensor<1, 3> Jk;
+                         for (unsigned int a = 0; a < 3; ++a)
+                           Jk[a] = e.out[13 + n_solutes + 3 * k + a];
+                         const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
+                         for (unsigned int d = 0; d < dim; ++d)
+                           acc[n_base + k * (dim + 1) + d] += jk[d] * w;
+                         const auto &st = transport.solutes[k];
+                         acc[n_base + k * (dim + 1) + dim] +=
+                           (st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz]) * w;
+                       }
+                   },
+                   [&](const auto &cell) {
+                     for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
+                       cellv[k][cell->active_cell_index()] = acc[k] / vol;
+                     cellv.back()[cell->active_cell_index()] = cell->material_id();
+                     vol                                     = 0.;
+                     std::fill(acc.begin(), acc.end(), 0.);
+                   });
 
     // Patches are built here, one per locally owned cell with the values at its vertices, and
     // written by DataOutBase: DataOut's own vector handling builds a partitioner collectively,
