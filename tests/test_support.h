@@ -38,6 +38,26 @@ namespace thrombosim::testing
     return s.str();
   }
 
+  /** The numeric rows of a CSV file written by a run (its header line skipped). */
+  inline std::vector<std::vector<double>>
+  read_csv_rows(const std::string &path)
+  {
+    std::vector<std::vector<double>> rows;
+    std::istringstream               in(read_text(path));
+    std::string                      line;
+    std::getline(in, line); // header
+    while (std::getline(in, line))
+      if (!line.empty())
+        {
+          std::vector<double> r;
+          std::stringstream   ls(line);
+          for (std::string c; std::getline(ls, c, ',');)
+            r.push_back(std::stod(c));
+          rows.push_back(r);
+        }
+    return rows;
+  }
+
   inline RunSummary
   run_text(const std::string &text, const std::vector<std::string> &overrides = {})
   {

@@ -207,16 +207,9 @@ TEST(CommandLine, ParametersCheckAndOutputs)
     EXPECT_EQ(e.path().extension(),
               e.path().extension() == ".tmp" ? ".none" : e.path().extension());
   // The bottom reaction balances the applied load: F_z = -p A = -1e-3 N (equilibrium).
-  const std::string  csv = read_text((d / "out" / "boundaries.csv").string());
-  std::istringstream in(csv);
-  std::string        line, last;
-  while (std::getline(in, line))
-    if (!line.empty())
-      last = line;
-  std::vector<double> v;
-  std::stringstream   ls(last);
-  for (std::string cell; std::getline(ls, cell, ',');)
-    v.push_back(std::stod(cell));
+  const auto rows = read_csv_rows((d / "out" / "boundaries.csv").string());
+  ASSERT_FALSE(rows.empty());
+  const std::vector<double> &v = rows.back();
   ASSERT_EQ(v.size(), 5u);
   EXPECT_NEAR(v[3], 1e-3, 1e-12); // b4_Fz: the support pushes up with the applied p A = 1e-3 N
                                   // (laterally confined, so the loaded area stays 1 mm^2)
@@ -360,23 +353,8 @@ end
   EXPECT_TRUE(fs::exists(d / "np2" / "solution.pvd"));
   for (const std::string f : {"probes.csv", "boundaries.csv", "amounts.csv"})
     {
-      auto parse = [](const std::string &text) {
-        std::vector<std::vector<double>> rows;
-        std::istringstream               in(text);
-        std::string                      line;
-        std::getline(in, line); // header
-        while (std::getline(in, line))
-          {
-            std::vector<double> r;
-            std::stringstream   ls(line);
-            for (std::string c; std::getline(ls, c, ',');)
-              r.push_back(std::stod(c));
-            rows.push_back(r);
-          }
-        return rows;
-      };
-      const auto a = parse(read_text((d / "np1" / f).string()));
-      const auto b = parse(read_text((d / "np2" / f).string()));
+      const auto a = read_csv_rows((d / "np1" / f).string());
+      const auto b = read_csv_rows((d / "np2" / f).string());
       ASSERT_EQ(a.size(), b.size()) << f;
       ASSERT_GT(a.size(), 3u);
       // Per column, floored at 1e-6 of the table's largest value: a column that is zero up to
