@@ -23,8 +23,10 @@ add_library(thrombosim_lib
   source/base/time_stepper.cc
   source/io/output_files.cc
   source/io/parameters.cc
+  source/io/tables.cc
   source/assembly/mixture_problem.cc
   source/problems/analytic.cc
+  source/problems/material_point.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
 )
@@ -62,6 +64,9 @@ thrombosim_test(test_regression tests/regression/test_biphasic.cc)
 thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
 thrombosim_test(test_cli tests/regression/test_cli.cc)
+thrombosim_test(test_point tests/unit/test_point.cc)
+thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
+thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

@@ -3,12 +3,14 @@
  * The thrombosim command line:
  *   thrombosim run FILE.prm [-o DIR] [--set "Section/Name=value" ...]
  *   thrombosim check FILE.prm [--set ...]
+ *   thrombosim point FILE.prm [-o DIR] [--set ...]
  *   thrombosim parameters [--markdown]
  */
 
 #include <deal.II/base/mpi.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
 #include <cstring>
@@ -19,6 +21,7 @@ namespace
   const char *usage = "usage:\n"
                       "  thrombosim run FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
+                      "  thrombosim point FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim parameters [--markdown]\n";
 
   int
@@ -63,7 +66,7 @@ main(int argc, char **argv)
             std::cout << thrombosim::parameter_reference(md);
           return 0;
         }
-      if (command != "run" && command != "check")
+      if (command != "run" && command != "check" && command != "point")
         {
           if (root)
             std::cerr << "thrombosim: unknown command '" << command << "'\n" << usage;
@@ -89,6 +92,19 @@ main(int argc, char **argv)
       if (options.input.empty())
         throw thrombosim::InputError("no parameter file given (thrombosim without arguments "
                                      "prints the usage)");
+      if (command == "point")
+        {
+          const thrombosim::PointSummary s = thrombosim::run_material_point(options);
+          if (root)
+            {
+              const auto &t = s.point;
+              const auto  n = t.rows.size() - 1;
+              std::cout << "thrombosim point: " << s.steps << " steps to t = " << t.at(n, "time")
+                        << " s, rho_f = " << t.at(n, "rho_f") << ", rho_c = " << t.at(n, "rho_c")
+                        << " ug/mm^3, " << s.wall_seconds << " s wall" << std::endl;
+            }
+          return 0;
+        }
       options.check_only             = command == "check";
       const thrombosim::RunSummary s = thrombosim::run(options);
       if (root && command == "check")

@@ -6,7 +6,9 @@
  * application and the tests include it, the deal.II machinery stays in the library.
  */
 
+#include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace thrombosim
@@ -51,6 +53,12 @@ namespace thrombosim
     Table                      boundaries; // time, b<id>_F<c>, b<id>_Q, b<id>_<solute>_Q
     Table                      amounts;    // time, fluid_volume, <solute> (total amounts)
     std::vector<NewtonHistory> newton;
+    /** With fibres: (file name, per-direction densities at a probe: time, d01..d45). */
+    std::vector<std::pair<std::string, Table>> direction_tables;
+    /** With fibres: the largest number of collagen generations a point stores, at the end. */
+    std::size_t max_generations = 0;
+    /** With fibres: the mean bytes of fibre history per quadrature point, at the end. */
+    double history_bytes_per_point = 0.;
   };
 
   struct RunOptions
@@ -66,6 +74,17 @@ namespace thrombosim
     /** Only read the input and build the mesh (thrombosim check). */
     bool check_only = false;
   };
+
+  /** @p table as CSV text (15 significant digits) after the lines of @p preamble. */
+  std::string
+  table_csv(const Table &table, const std::string &preamble = "");
+
+  /**
+   * A per-direction table as CSV: three comment lines '# nx,...', '# ny,...', '# nz,...' with
+   * the microsphere direction of each column, then the header and the rows.
+   */
+  std::string
+  direction_table_csv(const Table &table);
 
   /** Runs a case. Throws InputError on bad input, PhysicsError if the run cannot go on. */
   RunSummary

@@ -64,8 +64,10 @@
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
+#include <thrombosim/materials/kinetics.h>
 #include <thrombosim/materials/neo_hookean.h>
 #include <thrombosim/materials/permeability.h>
+#include <thrombosim/materials/thrombus.h>
 #include <thrombosim/physics/mixture_point.h>
 #include <thrombosim/thrombosim.h>
 
@@ -92,6 +94,11 @@ namespace thrombosim
     using ADStatic                           = Sacado::Fad::SLFad<double, max_static_inputs>;
     using ADDynamic                          = Sacado::Fad::DFad<double>;
 
+    /**
+     * The outputs of the mixture point and D = d out / d (x, phi_s), row-major with nx + 1
+     * columns: the last one is the sensitivity to the solid volume fraction, which the
+     * reactions make a function of the state.
+     */
     template <typename AD>
     void
     point_derivatives(const physics::MixtureTransport &transport,
@@ -100,17 +107,18 @@ namespace thrombosim
                       std::vector<double>             &out,
                       std::vector<double>             &D)
     {
-      const unsigned int nx = x.size(), no = out.size();
+      const unsigned int nx = x.size(), no = out.size(), nv = nx + 1;
       std::vector<AD>    xa(nx), oa(no);
       for (unsigned int i = 0; i < nx; ++i)
-        xa[i] = AD(nx, i, x[i]);
-      physics::evaluate_mixture_point(transport, xa, phi_s, oa);
-      D.resize(no * nx);
+        xa[i] = AD(nv, i, x[i]);
+      const AD phi(nv, nx, phi_s);
+      physics::evaluate_mixture_point(transport, xa, phi, oa);
+      D.resize(no * nv);
       for (unsigned int o = 0; o < no; ++o)
         {
           out[o] = oa[o].val();
-          for (unsigned int i = 0; i < nx; ++i)
-            D[o * nx + i] = oa[o].dx(i);
+          for (unsigned int i = 0; i < nv; ++i)
+            D[o * nv + i] = oa[o].dx(i);
         }
     }
 
@@ -121,16 +129,24 @@ namespace thrombosim
       double              phi_s_n = 0.;
       double              phi_s   = 0.;
       std::vector<double> storage_n; // (J - phi_s) and (J - phi_s) c_i at t_n
+      /** Thrombus cells: the fibre histories (t_n) and the latest end-of-step trial. */
+      std::unique_ptr<materials::ReactiveFibrePointState> fibres;
     };
 
-    /** The point inputs, outputs and their derivatives D = d out / d x (row-major). */
+    /**
+     * The point inputs, outputs and their derivatives D = d out / d x (row-major), the
+     * solid's S and CC = 2 dS/dC, and the end-of-step reaction quantities. With reactions
+     * the sensitivities of phi_s and of S to the concentrations are already folded into D.
+     */
     struct PointEvaluation
     {
-      Tensor<2, 3>          F;
-      double                J = 1.;
-      SymmetricTensor<2, 3> S;
-      SymmetricTensor<4, 3> CC;
-      std::vector<double>   x, out, D;
+      Tensor<2, 3>                        F;
+      double                              J     = 1.;
+      double                              phi_s = 0.;
+      SymmetricTensor<2, 3>               S;
+      SymmetricTensor<4, 3>               CC;
+      std::vector<double>                 x, out, D, D_phi;
+      materials::ReactionResponse<double> reaction;
     };
 
     /** The 3x3 gradient of a dim-vector field, with the hoop term u_r/R in axisymmetry. */
@@ -221,12 +237,16 @@ namespace thrombosim
     materials::NeoHookean            ground;
     materials::StrainDependentTensor permeability;
     materials::NeoHookean            wall;
-    std::set<types::material_id>     solid_ids;
-    std::vector<types::material_id>  mixture_ids; // every material id of mixture cells
-    physics::MixtureTransport        transport;
-    const unsigned int               n_solutes;
-    const unsigned int               n_fields; // u, p-tilde, one per solute
-    std::vector<std::string>         field_names;
+    /** The thrombus fibres and kinetics (Thrombus/Fibres = true), else null. */
+    std::unique_ptr<materials::ReactiveFibreMatrix> fibres;
+    int                                             plasmin_index    = -1; // solute, or -1
+    int                                             fibroblast_index = -1;
+    std::set<types::material_id>                    solid_ids;
+    std::vector<types::material_id> mixture_ids; // every material id of mixture cells
+    physics::MixtureTransport       transport;
+    const unsigned int              n_solutes;
+    const unsigned int              n_fields; // u, p-tilde, one per solute
+    std::vector<std::string>        field_names;
 
     AffineConstraints<double>                 constraints; // current Newton constraints
     std::map<types::global_dof_index, double> dirichlet_targets;
@@ -237,8 +257,10 @@ namespace thrombosim
     CellDataStorage<typename Triangulation<dim>::cell_iterator, PointHistory> history;
 
     double              time = 0., dt = 1.;
-    std::vector<double> solution_scale; // largest field norms of the run
-    std::vector<double> residual_run;   // largest first residuals of the run, per field
+    double              reaction_dt = 0.; // the part of the step with reactions on
+    std::string         history_report;   // memory of the fibre history, after each commit
+    std::vector<double> solution_scale;   // largest field norms of the run
+    std::vector<double> residual_run;     // largest first residuals of the run, per field
     std::ofstream       log;
     RunSummary          summary;
     std::vector<std::pair<double, std::string>> pvd_records;
@@ -253,14 +275,34 @@ namespace thrombosim
     compute_dirichlet_targets(const double t);
     void
     make_constraints(const bool homogeneous);
+    /**
+     * Everything at one quadrature point. @p h: the point's history (null at probes: ground
+     * substance only); the fibres react over @p react_dt (0: elastic with the stored history)
+     * and write their end-of-step values to h->fibres->trial if @p write_trial.
+     */
     void
     evaluate_point(const dealii::Vector<double>      &values,
                    const std::vector<Tensor<1, dim>> &gradients,
                    const double                       R,
-                   const double                       phi_s,
+                   PointHistory                      *h,
+                   const double                       react_dt,
+                   const bool                         write_trial,
                    const bool                         derivatives,
                    PointEvaluation                   &e,
                    const bool                         solid = false) const;
+    /** The reaction part of the step t_old -> t_new (reactions on from Thrombus/Reactions start).
+     */
+    double
+    reaction_step(const double t_old, const double t_new) const
+    {
+      return std::max(0., t_new - std::max(t_old, par.thrombus.reactions_start));
+    }
+    /** Concentration of solute @p index at a point, or the constant @p fixed if index < 0. */
+    double
+    concentration(const dealii::Vector<double> &values, const int index, const double fixed) const
+    {
+      return index < 0 ? fixed : values[dim + 1 + index];
+    }
     bool
     is_solid(const typename DoFHandler<dim>::active_cell_iterator &cell) const
     {
@@ -292,10 +334,16 @@ namespace thrombosim
      * Evaluates the converged solution at every quadrature point of the locally owned cells
      * that @p select accepts and calls point(cell, fv, q, values, e, history) there, then
      * cell_done(cell) after each cell. The one loop behind history, amounts and output.
+     * The fibres react over @p react_dt (0: the stored history as it is) and, if
+     * @p write_trial, leave their end-of-step values in the trial block.
      */
     template <typename Select, typename Point, typename CellDone>
     void
-    for_each_point(const Select &select, const Point &point, const CellDone &cell_done);
+    for_each_point(const Select   &select,
+                   const Point    &point,
+                   const CellDone &cell_done,
+                   const double    react_dt,
+                   const bool      write_trial);
     void
     write_output(const unsigned int step);
     void
@@ -366,6 +414,21 @@ namespace thrombosim
           throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
                            " uses load curve '" + e.curve +
                            "', which 'Load curves/Curves' does not define");
+    if (!curves.has(par.thrombus.active_stress_curve))
+      throw InputError("Thrombus/Active stress curve: '" + par.thrombus.active_stress_curve +
+                       "' is not defined in 'Load curves/Curves'");
+    if (par.thrombus.fibres)
+      {
+        fibres = std::make_unique<materials::ReactiveFibreMatrix>(
+          materials::reactive_fibre_parameters(par));
+        for (unsigned int k = 0; k < n_solutes; ++k)
+          {
+            if (par.solutes.list[k].name == par.thrombus.plasmin_solute)
+              plasmin_index = k;
+            if (par.solutes.list[k].name == par.thrombus.fibroblast_solute)
+              fibroblast_index = k;
+          }
+      }
     for (const BoundaryEntry &e : par.bc.displacement)
       {
         const std::string              allowed = axisymmetric ? "r z" : "x y z";
@@ -701,8 +764,14 @@ namespace thrombosim
       if (cell->is_locally_owned())
         {
           history.template initialize<PointHistory>(cell, quadrature[0].size());
+          const bool thrombus = fibres && !solid_ids.count(cell->material_id());
           for (auto &h : history.get_data(cell))
             {
+              if (thrombus)
+                {
+                  h->fibres = std::make_unique<materials::ReactiveFibrePointState>();
+                  fibres->initialize(*h->fibres);
+                }
               h->J_n     = 1.;
               h->phi_s   = par.material.phi_s0;
               h->phi_s_n = par.material.phi_s0;
@@ -876,7 +945,9 @@ namespace thrombosim
   MixtureProblem<dim>::evaluate_point(const dealii::Vector<double>      &values,
                                       const std::vector<Tensor<1, dim>> &gradients,
                                       const double                       R,
-                                      const double                       phi_s,
+                                      PointHistory                      *h,
+                                      const double                       react_dt,
+                                      const bool                         write_trial,
                                       const bool                         derivatives,
                                       PointEvaluation                   &e,
                                       const bool                         solid) const
@@ -890,9 +961,8 @@ namespace thrombosim
       }
     e.F = unit_symmetric_tensor<3>() + embed_gradient<dim>(grad_u, u, R, axisymmetric);
     e.J = determinant(e.F);
-    if (!(e.J > phi_s) || !std::isfinite(e.J))
-      throw PhysicsError("inadmissible state: J = " + fmt(e.J) + " <= phi_r^s = " + fmt(phi_s) +
-                         " (pores closed or element inverted)");
+    if (!std::isfinite(e.J) || !(e.J > 0.))
+      throw PhysicsError("inadmissible state: J = " + fmt(e.J) + " (element inverted)");
     for (unsigned int k = 0; k < n_solutes; ++k)
       if (!std::isfinite(values[dim + 1 + k]))
         throw PhysicsError("concentration of '" + par.solutes.list[k].name + "' is not finite");
@@ -900,16 +970,46 @@ namespace thrombosim
     const SymmetricTensor<2, 3>       C = symmetrize(transpose(e.F) * e.F);
     materials::StressResponse<double> r;
     (solid ? wall : ground).add(C, r);
-    e.S  = r.S;
-    e.CC = r.CC;
     if (solid)
       {
+        e.S  = r.S;
+        e.CC = r.CC;
         // No fluid, no solutes: every mixture output is zero, and so are its derivatives.
         const unsigned int no = physics::n_point_outputs(n_solutes);
         e.out.assign(no, 0.);
         e.D.assign(no * physics::n_point_inputs(n_solutes), 0.);
         return;
       }
+
+    // The thrombus: active platelet stress, fibres and their reactions over the step.
+    const double T_a =
+      par.thrombus.active_stress * curves.get(par.thrombus.active_stress_curve).value(time);
+    materials::add_active_stress(C, T_a, r);
+    const bool reacting = h != nullptr && h->fibres;
+    e.reaction          = materials::ReactionResponse<double>();
+    if (reacting)
+      {
+        const double c_pl =
+          concentration(values, plasmin_index, par.thrombus.plasmin_concentration);
+        const double c_fb =
+          concentration(values, fibroblast_index, par.thrombus.fibroblast_concentration);
+        fibres->evaluate(C,
+                         c_pl,
+                         c_fb,
+                         react_dt,
+                         h->fibres->old,
+                         r,
+                         e.reaction,
+                         write_trial ? &h->fibres->trial : nullptr);
+        e.phi_s = e.reaction.phi_s;
+      }
+    else
+      e.phi_s = h != nullptr ? h->phi_s : par.material.phi_s0;
+    e.S  = r.S;
+    e.CC = r.CC;
+    if (!(e.J > e.phi_s))
+      throw PhysicsError("inadmissible state: J = " + fmt(e.J) + " <= phi_r^s = " + fmt(e.phi_s) +
+                         " (pores closed)");
 
     // Point inputs x = (F, p, Grad p, c_i, Grad c_i), 3D-embedded.
     const unsigned int nx = physics::n_point_inputs(n_solutes);
@@ -932,14 +1032,51 @@ namespace thrombosim
     e.out.resize(no);
     if (!derivatives)
       {
-        physics::evaluate_mixture_point(transport, e.x, phi_s, e.out);
+        physics::evaluate_mixture_point(transport, e.x, e.phi_s, e.out);
         return;
       }
-    // Forward AD over the point inputs: exact derivatives of every output.
-    if (nx <= max_static_inputs)
-      point_derivatives<ADStatic>(transport, e.x, phi_s, e.out, e.D);
+    // Forward AD over the point inputs and phi_s: exact derivatives of every output.
+    if (nx + 1 <= max_static_inputs)
+      point_derivatives<ADStatic>(transport, e.x, e.phi_s, e.out, e.D_phi);
     else
-      point_derivatives<ADDynamic>(transport, e.x, phi_s, e.out, e.D);
+      point_derivatives<ADDynamic>(transport, e.x, e.phi_s, e.out, e.D_phi);
+
+    // Chain rule: phi_s(C(F), c_pl, c_fb) and S(c_pl, c_fb) of the reactions, folded into
+    // D = d out / d x. dphi = dphi/dC : dC = 2 (F dphi/dC) : dF.
+    const unsigned int nv = nx + 1;
+    e.D.resize(no * nx);
+    Tensor<2, 3> dphi_dF;
+    if (reacting)
+      dphi_dF = 2. * (e.F * Tensor<2, 3>(e.reaction.dphi_s_dC));
+    for (unsigned int o = 0; o < no; ++o)
+      {
+        const double *src  = &e.D_phi[o * nv];
+        double       *dst  = &e.D[o * nx];
+        const double  dphi = src[nx];
+        for (unsigned int i = 0; i < nx; ++i)
+          dst[i] = src[i];
+        if (!reacting)
+          continue;
+        for (unsigned int a = 0; a < 3; ++a)
+          for (unsigned int b = 0; b < 3; ++b)
+            dst[3 * a + b] += dphi * dphi_dF[a][b];
+        if (plasmin_index >= 0)
+          dst[13 + plasmin_index] += dphi * e.reaction.dphi_s_dc_pl;
+        if (fibroblast_index >= 0)
+          dst[13 + fibroblast_index] += dphi * e.reaction.dphi_s_dc_fb;
+      }
+    // The solid stress depends on the concentrations through the reactions: the u rows
+    // (P_fluid outputs 0..8 enter R_u exactly as F S does) get F dS/dc.
+    if (reacting)
+      for (const auto &[index, dS] : {std::make_pair(plasmin_index, &e.reaction.dS_dc_pl),
+                                      std::make_pair(fibroblast_index, &e.reaction.dS_dc_fb)})
+        if (index >= 0)
+          {
+            const Tensor<2, 3> FdS = e.F * Tensor<2, 3>(*dS);
+            for (unsigned int a = 0; a < 3; ++a)
+              for (unsigned int b = 0; b < 3; ++b)
+                e.D[(3 * a + b) * nx + 13 + index] += FdS[a][b];
+          }
   }
 
   template <int dim>
@@ -1033,11 +1170,18 @@ namespace thrombosim
           {
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const Point<dim> &x     = fv.quadrature_point(q);
-                const double      R     = x[0];
-                const double      w     = fv.JxW(q) * weight(x);
-                const double      phi_s = hist[q]->phi_s;
-                evaluate_point(vals[q], grads[q], R, phi_s, with_matrix, e, is_solid(cell));
+                const Point<dim> &x = fv.quadrature_point(q);
+                const double      R = x[0];
+                const double      w = fv.JxW(q) * weight(x);
+                evaluate_point(vals[q],
+                               grads[q],
+                               R,
+                               hist[q].get(),
+                               reaction_dt,
+                               true,
+                               with_matrix,
+                               e,
+                               is_solid(cell));
                 const Tensor<2, 3> FT = transpose(e.F);
                 Tensor<2, 3>       P  = e.F * Tensor<2, 3>(e.S);
                 for (unsigned int a = 0; a < 3; ++a)
@@ -1428,7 +1572,9 @@ namespace thrombosim
   void
   MixtureProblem<dim>::for_each_point(const Select   &select,
                                       const Point    &point,
-                                      const CellDone &cell_done)
+                                      const CellDone &cell_done,
+                                      const double    react_dt,
+                                      const bool      write_trial)
   {
     hp::FEValues<dim>                        hp_fe_values(mapping,
                                    fe,
@@ -1455,7 +1601,9 @@ namespace thrombosim
               evaluate_point(vals[q],
                              grads[q],
                              fv.quadrature_point(q)[0],
-                             hist[q]->phi_s,
+                             hist[q].get(),
+                             react_dt,
+                             write_trial,
                              false,
                              e,
                              is_solid(cell));
@@ -1469,6 +1617,8 @@ namespace thrombosim
   void
   MixtureProblem<dim>::commit_history()
   {
+    materials::HistoryMemory memory;
+    double                   n_points = 0.;
     for_each_point([](const auto &) { return true; },
                    [&](const auto &,
                        const auto &,
@@ -1476,13 +1626,37 @@ namespace thrombosim
                        const auto &,
                        const PointEvaluation &e,
                        PointHistory          &h) {
-                     h.J_n          = e.J;
+                     h.J_n = e.J;
+                     if (h.fibres && h.fibres->trial.valid)
+                       {
+                         fibres->commit(*h.fibres);
+                         h.phi_s = h.fibres->old.phi_s;
+                       }
+                     if (h.fibres)
+                       {
+                         memory += h.fibres->memory();
+                         n_points += 1.;
+                       }
                      h.phi_s_n      = h.phi_s;
                      h.storage_n[0] = e.out[9];
                      for (unsigned int k = 0; k < n_solutes; ++k)
                        h.storage_n[1 + k] = e.out[13 + k];
                    },
-                   [](const auto &) {});
+                   [](const auto &) {},
+                   reaction_dt,
+                   true);
+    if (fibres)
+      {
+        const double sums[3] = {double(memory.bytes), double(memory.n_generations), n_points};
+        double       total[3];
+        Utilities::MPI::sum(ArrayView<const double>(sums, 3), mpi, ArrayView<double>(total, 3));
+        summary.max_generations = Utilities::MPI::max(memory.max_generations_per_direction, mpi);
+        summary.history_bytes_per_point = total[0] / std::max(total[2], 1.);
+        history_report = "fibre history: " + fmt(total[1] / std::max(total[2], 1.), 3) +
+                         " generations and " + fmt(summary.history_bytes_per_point, 3) +
+                         " bytes per point, at most " + std::to_string(summary.max_generations) +
+                         " generations in one direction";
+      }
   }
 
 
@@ -1494,10 +1668,13 @@ namespace thrombosim
     const unsigned int n_comp = dim + 1 + n_solutes;
     const unsigned int zz     = axisymmetric ? 1 : 2; // the z axis in the 3x3 embedding
     // Probes: the rank owning the cell around the point evaluates; a sum gathers the values.
-    // Per probe: u (dim), p-tilde, J, then per solute c and d_zz.
-    const unsigned int  n_per_probe = dim + 2 + 2 * n_solutes;
-    std::vector<double> local(par.output.probes.size() * n_per_probe, 0.);
-    std::vector<double> found(par.output.probes.size(), 0.);
+    // Per probe: u (dim), p-tilde, J, then per solute c and d_zz; with fibres rho_f, rho_c,
+    // phi_s and the 45 + 45 densities per direction, from the nearest quadrature point.
+    constexpr unsigned int n_dir       = materials::n_microsphere_directions;
+    const unsigned int     n_basic     = dim + 2 + 2 * n_solutes;
+    const unsigned int     n_per_probe = n_basic + (fibres ? 3 + 2 * n_dir : 0);
+    std::vector<double>    local(par.output.probes.size() * n_per_probe, 0.);
+    std::vector<double>    found(par.output.probes.size(), 0.);
     for (unsigned int k = 0; k < par.output.probes.size(); ++k)
       {
         Point<dim> x;
@@ -1517,7 +1694,7 @@ namespace thrombosim
             fv.get_function_gradients(solution_ghosted, g);
             PointEvaluation e;
             evaluate_point(
-              v[0], g[0], std::max(x[0], 1e-12), par.material.phi_s0, false, e, is_solid(cp.first));
+              v[0], g[0], std::max(x[0], 1e-12), nullptr, 0., false, false, e, is_solid(cp.first));
             double *out = &local[k * n_per_probe];
             for (unsigned int a = 0; a <= dim; ++a)
               out[a] = v[0][a];
@@ -1528,6 +1705,31 @@ namespace thrombosim
                 const auto &st           = transport.solutes[s];
                 out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
                 out[dim + 2 + 2 * s + 1] = st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz];
+              }
+            if (fibres && !is_solid(cp.first))
+              {
+                // The quadrature point of the cell nearest to the probe.
+                FEValues<dim> fq(mapping[0],
+                                 cp.first->get_fe(),
+                                 quadrature[0],
+                                 update_quadrature_points);
+                fq.reinit(cp.first);
+                unsigned int best = 0;
+                for (unsigned int q = 1; q < fq.n_quadrature_points; ++q)
+                  if (fq.quadrature_point(q).distance(x) < fq.quadrature_point(best).distance(x))
+                    best = q;
+                const auto &st = *history.get_data(cp.first)[best]->fibres;
+                const bool  tr = st.trial.valid; // the step's end state
+                double     *fo = out + n_basic;
+                fo[2]          = tr ? st.trial.phi_s : st.old.phi_s;
+                const auto &w  = materials::microsphere_rule().weights;
+                for (unsigned int b = 0; b < n_dir; ++b)
+                  {
+                    fo[3 + b]         = tr ? st.trial.rho_f[b] : st.old.fibrin.rho[b];
+                    fo[3 + n_dir + b] = tr ? st.trial.rho_c[b] : st.old.collagen.rho[b];
+                    fo[0] += w[b] * fo[3 + b];
+                    fo[1] += w[b] * fo[3 + n_dir + b];
+                  }
               }
             found[k] = 1.;
           }
@@ -1587,9 +1789,12 @@ namespace thrombosim
 
     // Total amount of each solute, int (J - phi_s) c dV, and the fluid volume.
     // With several mixture regions, also per region (material id) after the totals.
-    const unsigned int  n_per    = 1 + n_solutes;
-    const unsigned int  n_groups = mixture_ids.size() > 1 ? 1 + mixture_ids.size() : 1;
-    std::vector<double> amounts(n_per * n_groups, 0.);
+    const unsigned int n_per    = 1 + n_solutes;
+    const unsigned int n_groups = mixture_ids.size() > 1 ? 1 + mixture_ids.size() : 1;
+    // With fibres, after the groups: mixture volume int J, solid volume int phi_s, and the
+    // fibrin and collagen masses int rho dV (referential densities, reference volume).
+    const unsigned int  n_fibre_amounts = fibres ? 4 : 0;
+    std::vector<double> amounts(n_per * n_groups + n_fibre_amounts, 0.);
     for_each_point([&](const auto &cell) { return !is_solid(cell); }, // the mixture's amounts only
                    [&](const auto        &cell,
                        const auto        &fv,
@@ -1612,8 +1817,18 @@ namespace thrombosim
                          for (unsigned int s = 0; s < n_solutes; ++s)
                            amounts[groups[k] * n_per + 1 + s] += e.out[13 + s] * w;
                        }
+                     if (n_fibre_amounts > 0)
+                       {
+                         double *fa = &amounts[n_per * n_groups];
+                         fa[0] += e.J * w;
+                         fa[1] += e.phi_s * w;
+                         fa[2] += e.reaction.rho_f * w;
+                         fa[3] += e.reaction.rho_c * w;
+                       }
                    },
-                   [](const auto &) {});
+                   [](const auto &) {},
+                   reaction_dt,
+                   true);
     Utilities::MPI::sum(amounts, mpi, amounts);
 
     if (summary.probes.columns.empty())
@@ -1633,7 +1848,21 @@ namespace thrombosim
                 summary.probes.columns.push_back(pp.name + "_" + sol.name);
                 summary.probes.columns.push_back(pp.name + "_" + sol.name + "_dzz");
               }
+            if (fibres)
+              for (const char *c : {"_rho_f", "_rho_c", "_phi_s"})
+                summary.probes.columns.push_back(pp.name + c);
           }
+        if (fibres)
+          for (const auto &pp : par.output.probes)
+            for (const char *family : {"fibrin", "collagen"})
+              {
+                Table t;
+                t.columns.push_back("time");
+                for (unsigned int b = 0; b < n_dir; ++b)
+                  t.columns.push_back("d" + Utilities::int_to_string(b + 1, 2));
+                summary.direction_tables.emplace_back("probe_" + pp.name + "_" + family + ".csv",
+                                                      t);
+              }
         const std::vector<std::string> fn = axisymmetric ?
                                               std::vector<std::string>{"Fr", "Fz"} :
                                               std::vector<std::string>{"Fx", "Fy", "Fz"};
@@ -1657,9 +1886,25 @@ namespace thrombosim
               for (const auto &sol : par.solutes.list)
                 summary.amounts.columns.push_back(sol.name + "@" + std::to_string(id));
             }
+        if (fibres)
+          for (const char *c : {"mixture_volume", "solid_volume", "fibrin", "collagen"})
+            summary.amounts.columns.push_back(c);
       }
     std::vector<double> row{time};
-    row.insert(row.end(), local.begin(), local.end());
+    for (unsigned int k = 0; k < par.output.probes.size(); ++k)
+      {
+        const double *pv = &local[k * n_per_probe];
+        row.insert(row.end(), pv, pv + n_basic + (fibres ? 3 : 0));
+        if (fibres)
+          for (unsigned int f = 0; f < 2; ++f)
+            {
+              std::vector<double> drow{time};
+              drow.insert(drow.end(),
+                          pv + n_basic + 3 + f * n_dir,
+                          pv + n_basic + 3 + (f + 1) * n_dir);
+              summary.direction_tables[2 * k + f].second.rows.push_back(drow);
+            }
+      }
     summary.probes.rows.push_back(row);
     std::vector<double> brow{time};
     brow.insert(brow.end(), bvals.begin(), bvals.end());
@@ -1673,19 +1918,11 @@ namespace thrombosim
                                     std::make_pair(&summary.boundaries, "boundaries.csv"),
                                     std::make_pair(&summary.amounts, "amounts.csv")})
         {
-          std::ostringstream s;
-          s << std::setprecision(12);
-          for (std::size_t c = 0; c < t->columns.size(); ++c)
-            s << (c ? "," : "") << t->columns[c];
-          s << '\n';
-          for (const auto &r : t->rows)
-            {
-              for (std::size_t c = 0; c < r.size(); ++c)
-                s << (c ? "," : "") << r[c];
-              s << '\n';
-            }
-          write_atomically(par.output.directory + "/" + name, s.str());
+          write_atomically(par.output.directory + "/" + name, table_csv(*t));
         }
+    if (Utilities::MPI::this_mpi_process(mpi) == 0 && !par.output.directory.empty())
+      for (const auto &[name, t] : summary.direction_tables)
+        write_atomically(par.output.directory + "/" + name, direction_table_csv(t));
   }
 
 
@@ -1709,60 +1946,94 @@ namespace thrombosim
     const unsigned int n_cells = tria.n_active_cells();
     const unsigned int n_comp  = dim + 1 + n_solutes;
     // J, p, sigma (6), w (dim), per solute: j (dim), d_zz; then region.
-    const unsigned int                 n_base = 2 + n_sig + dim;
-    std::vector<dealii::Vector<float>> cellv(n_base + n_solutes * (dim + 1) + 1,
-                                             dealii::Vector<float>(n_cells));
+    const unsigned int n_base = 2 + n_sig + dim;
+    // With fibres: rho_f, rho_c, phi_s and the mass-weighted mean stretch of each family's
+    // fibres relative to their natural state, before the region.
+    const unsigned int                 n_fib0 = n_base + n_solutes * (dim + 1);
+    const unsigned int                 n_fib  = fibres ? 5 : 0;
+    std::vector<dealii::Vector<float>> cellv(n_fib0 + n_fib + 1, dealii::Vector<float>(n_cells));
     double                             vol = 0.;
     std::vector<double>                acc(cellv.size(), 0.);
-    for_each_point([](const auto &) { return true; },
-                   [&](const auto &,
-                       const auto            &fv,
-                       const unsigned int     q,
-                       const auto            &v,
-                       const PointEvaluation &e,
-                       const PointHistory &) {
-                     const double w = fv.JxW(q);
-                     vol += w;
-                     Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
-                     for (unsigned int a = 0; a < 3; ++a)
-                       for (unsigned int b = 0; b < 3; ++b)
-                         P[a][b] += e.out[3 * a + b];
-                     const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
-                     double             p_total = v[dim];
-                     for (unsigned int k = 0; k < n_solutes; ++k)
-                       p_total += transport.R_theta_Phi * v[dim + 1 + k];
-                     acc[0] += e.J * w;
-                     acc[1] += p_total * w;
-                     for (unsigned int k = 0; k < n_sig; ++k)
-                       acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
-                     // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
-                     Tensor<1, 3> W;
-                     for (unsigned int a = 0; a < 3; ++a)
-                       W[a] = e.out[10 + a];
-                     const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
-                     for (unsigned int d = 0; d < dim; ++d)
-                       acc[2 + n_sig + d] += wflux[d] * w;
-                     const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
-                     for (unsigned int k = 0; k < n_solutes; ++k)
-                       {
-                         Tensor<1, 3> Jk;
-                         for (unsigned int a = 0; a < 3; ++a)
-                           Jk[a] = e.out[13 + n_solutes + 3 * k + a];
-                         const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
-                         for (unsigned int d = 0; d < dim; ++d)
-                           acc[n_base + k * (dim + 1) + d] += jk[d] * w;
-                         const auto &st = transport.solutes[k];
-                         acc[n_base + k * (dim + 1) + dim] +=
-                           (st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz]) * w;
-                       }
-                   },
-                   [&](const auto &cell) {
-                     for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
-                       cellv[k][cell->active_cell_index()] = acc[k] / vol;
-                     cellv.back()[cell->active_cell_index()] = cell->material_id();
-                     vol                                     = 0.;
-                     std::fill(acc.begin(), acc.end(), 0.);
-                   });
+    for_each_point(
+      [](const auto &) { return true; },
+      [&](const auto &,
+          const auto            &fv,
+          const unsigned int     q,
+          const auto            &v,
+          const PointEvaluation &e,
+          const PointHistory    &h) {
+        const double w = fv.JxW(q);
+        vol += w;
+        if (n_fib > 0 && h.fibres)
+          {
+            const auto                 &old  = h.fibres->old;
+            const auto                 &rule = materials::microsphere_rule();
+            const SymmetricTensor<2, 3> C    = symmetrize(transpose(e.F) * e.F);
+            const double lp2  = par.thrombus.collagen.prestretch * par.thrombus.collagen.prestretch;
+            double       m[2] = {0., 0.}, ml[2] = {0., 0.};
+            for (unsigned int b = 0; b < rule.size(); ++b)
+              {
+                const double IV = C * rule.M[b];
+                const double wb = rule.weights[b];
+                for (const auto &g : old.fibrin.generations[b])
+                  {
+                    m[0] += wb * g.mass;
+                    ml[0] += wb * g.mass * std::sqrt(IV / g.IV);
+                  }
+                for (const auto &g : old.collagen.generations[b])
+                  {
+                    m[1] += wb * g.mass;
+                    ml[1] += wb * g.mass * std::sqrt(lp2 * IV / g.IV);
+                  }
+              }
+            acc[n_fib0] += old.fibrin.total_density(rule) * w;
+            acc[n_fib0 + 1] += old.collagen.total_density(rule) * w;
+            acc[n_fib0 + 2] += old.phi_s * w;
+            acc[n_fib0 + 3] += (m[0] > 0. ? ml[0] / m[0] : 1.) * w;
+            acc[n_fib0 + 4] += (m[1] > 0. ? ml[1] / m[1] : lp2 > 0. ? std::sqrt(lp2) : 1.) * w;
+          }
+        Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
+        for (unsigned int a = 0; a < 3; ++a)
+          for (unsigned int b = 0; b < 3; ++b)
+            P[a][b] += e.out[3 * a + b];
+        const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
+        double             p_total = v[dim];
+        for (unsigned int k = 0; k < n_solutes; ++k)
+          p_total += transport.R_theta_Phi * v[dim + 1 + k];
+        acc[0] += e.J * w;
+        acc[1] += p_total * w;
+        for (unsigned int k = 0; k < n_sig; ++k)
+          acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
+        // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
+        Tensor<1, 3> W;
+        for (unsigned int a = 0; a < 3; ++a)
+          W[a] = e.out[10 + a];
+        const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
+        for (unsigned int d = 0; d < dim; ++d)
+          acc[2 + n_sig + d] += wflux[d] * w;
+        const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+        for (unsigned int k = 0; k < n_solutes; ++k)
+          {
+            Tensor<1, 3> Jk;
+            for (unsigned int a = 0; a < 3; ++a)
+              Jk[a] = e.out[13 + n_solutes + 3 * k + a];
+            const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
+            for (unsigned int d = 0; d < dim; ++d)
+              acc[n_base + k * (dim + 1) + d] += jk[d] * w;
+            const auto &st = transport.solutes[k];
+            acc[n_base + k * (dim + 1) + dim] +=
+              (st.d0 + st.d1 * std::pow(e.J, st.m - 1.) * bb[zz][zz]) * w;
+          }
+      },
+      [&](const auto &cell) {
+        for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
+          cellv[k][cell->active_cell_index()] = acc[k] / vol;
+        cellv.back()[cell->active_cell_index()] = cell->material_id();
+        vol                                     = 0.;
+        std::fill(acc.begin(), acc.end(), 0.);
+      },
+      0.,
+      false);
 
     // Patches are built here, one per locally owned cell with the values at its vertices, and
     // written by DataOutBase: DataOut's own vector handling builds a partitioner collectively,
@@ -1784,6 +2055,9 @@ namespace thrombosim
           cell_names.push_back("j_" + par.solutes.list[k].name + "_" + axes[d]);
         cell_names.push_back("d_" + par.solutes.list[k].name + "_zz");
       }
+    if (n_fib > 0)
+      for (const char *c : {"rho_f", "rho_c", "phi_s", "fibrin_stretch", "collagen_stretch"})
+        cell_names.push_back(c);
     cell_names.push_back("region");
     cell_names.push_back("rank");
     names.insert(names.end(), cell_names.begin(), cell_names.end());
@@ -1878,20 +2152,8 @@ namespace thrombosim
              " dofs, volume " + fmt(summary.reference_volume) + " mm^3, " +
              std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s)");
 
-    TimeStepper::Settings ts;
-    ts.start_time           = 0.;
-    ts.end_time             = par.time.end_time;
-    ts.initial_step         = par.time.initial_step;
-    ts.min_step             = par.time.min_step;
-    ts.max_step             = par.time.max_step;
-    ts.growth               = par.time.growth;
-    ts.cutback              = par.time.cutback;
-    ts.easy_iterations      = par.time.easy_iterations;
-    ts.must_points          = par.time.must_points;
-    ts.reset_at_must_points = par.time.reset_at_must_points;
-    for (const double b : curves.all_breakpoints())
-      ts.must_points.push_back(b);
-    TimeStepper stepper(ts);
+    const TimeStepper::Settings ts = run_time_settings(par, curves);
+    TimeStepper                 stepper(ts);
 
     time             = 0.;
     dt               = ts.initial_step;
@@ -1906,6 +2168,7 @@ namespace thrombosim
         dt                 = stepper.next_step();
         const double t_old = time;
         time               = t_old + dt;
+        reaction_dt        = reaction_step(t_old, time);
         Vector        saved(solution);
         NewtonHistory hist;
         hist.time = time;
@@ -1934,6 +2197,8 @@ namespace thrombosim
             if (tty)
               std::cout << '\r' << s.str() << "   " << std::flush;
             log_line(s.str());
+            if (!history_report.empty() && log.is_open())
+              log << "  " << history_report << '\n';
           }
         catch (const PhysicsError &e)
           {
@@ -1972,6 +2237,7 @@ namespace thrombosim
     for (unsigned int s = 0; s < steps; ++s)
       {
         time += dt;
+        reaction_dt      = reaction_step(time - dt, time);
         solution_ghosted = solution;
         compute_dirichlet_targets(time);
         NewtonHistory h;
@@ -1986,6 +2252,7 @@ namespace thrombosim
     solution.compress(VectorOperation::insert);
     solution_ghosted = solution;
     time += dt;
+    reaction_dt = reaction_step(time - dt, time);
 
     constraints.clear();
     constraints.reinit(relevant);

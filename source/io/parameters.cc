@@ -6,6 +6,7 @@
 
 #include <cctype>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace thrombosim
@@ -249,6 +250,154 @@ namespace thrombosim
     leave(prm);
     leave(prm);
 
+    enter(prm, "Thrombus");
+    declare(prm,
+            "Fibres",
+            "false",
+            Bool(),
+            "true: every mixture cell is thrombus, with fibrin and collagen on the 45-direction "
+            "microsphere (MODEL.md section 3) and their kinetics (section 4); false: ground "
+            "substance only.");
+    declare(prm,
+            "Tension only",
+            "true",
+            Bool(),
+            "Fibres carry tension only (Wbar = 0 for a stretch squared <= 1). Not in the paper, "
+            "which is silent; the convention of fibre models.");
+    declare(prm,
+            "Generation merge tolerance",
+            "1e-3",
+            Double(0, 1),
+            "History compression: a new collagen generation whose IV_g is within this relative "
+            "tolerance of the newest stored one of its direction is merged into it (stress "
+            "change ~13 tol^2); 0 keeps every generation. Not in the paper (it stored every "
+            "step).");
+    declare(prm,
+            "Reactions start",
+            "0",
+            Double(-inf, inf),
+            "Time from which fibrin degradation and collagen deposition act [s]; before it the "
+            "fibres are elastic (the load steps before day 0).");
+    declare(prm,
+            "Plasmin solute",
+            "",
+            Anything(),
+            "Name (in Solutes/Names) of the solute that degrades fibrin; empty: the constant "
+            "Plasmin concentration below.");
+    declare(prm,
+            "Fibroblast solute",
+            "",
+            Anything(),
+            "Name (in Solutes/Names) of the solute that deposits collagen; empty: the constant "
+            "Fibroblast concentration below.");
+    declare(prm,
+            "Plasmin concentration",
+            "0",
+            Double(0, inf),
+            "c^pl used without a plasmin solute [nmol/mm^3] (Table 1: initial 1.875e-4, blood "
+            "2.5e-3).");
+    declare(prm,
+            "Fibroblast concentration",
+            "0",
+            Double(0, inf),
+            "c^fb used without a fibroblast solute [nmol/mm^3] (Table 1 wall: 1e-8).");
+    declare(prm,
+            "Active stress",
+            "0",
+            Double(0, inf),
+            "Platelet tension T^a, sigma^a = T^a b [MPa] (Table 1: 1.6e-4; 0 in the sensitivity "
+            "study).");
+    declare(
+      prm, "Active stress curve", "", Anything(), "Load curve scaling T^a (empty: constant).");
+    for (const bool fibrin : {true, false})
+      {
+        enter(prm, fibrin ? "Fibrin" : "Collagen");
+        const std::string m = fibrin ? "f" : "c";
+        declare(prm,
+                "k1",
+                fibrin ? "0.01" : "1.031",
+                Double(0, inf),
+                "k1^" + m + " of eq. 10 [MPa] (Table 1: " + (fibrin ? "0.01" : "1.031") + ").");
+        declare(prm,
+                "k2",
+                fibrin ? "0" : "6.559",
+                Double(0, 1000),
+                "k2^" + m + " of eq. 10 [-]; 0 is the exact quadratic limit (Table 1: " +
+                  (fibrin ? "0" : "6.559") + ").");
+        declare(prm,
+                "Prestretch",
+                fibrin ? "1" : "1.04",
+                Double(0.5, 2),
+                "Deposition prestretch lambda_p^" + m +
+                  " [-] (Table 1: " + (fibrin ? "1.00" : "1.04") + ").");
+        declare(prm,
+                "Reference density",
+                "2",
+                Double(0, inf),
+                "rho_0^" + m +
+                  (fibrin ? ", the initial isotropic fibrin density" :
+                            ", the saturation density of collagen") +
+                  " and the energy's normaliser [ug/mm^3]. Not in the paper (2, from its text).");
+        declare(prm,
+                "Rate constant",
+                fibrin ? "2.0e-4" : "5.0",
+                Double(0, inf),
+                "k0^" + m +
+                  " of eq. 14 [1/s per nmol/mm^3] (Table 1: " + (fibrin ? "2.0e-4" : "5.0") + ").");
+        declare(prm,
+                "Gamma",
+                "1",
+                Integer(0, 10),
+                "Mechanosensitivity exponent gamma^" + m + ", rate ~ IV^gamma (Table 1: 1).");
+        declare(prm,
+                "Molar mass",
+                fibrin ? "340" : "285",
+                Double(0, inf),
+                "M^" + m + " [kDa = ug/nmol] (Table 1: " + (fibrin ? "340" : "285") + ").");
+        declare(prm,
+                "True density",
+                "1350",
+                Anything(),
+                "rho_T^" + m +
+                  " [ug/mm^3], a positive number or inf (no volume effect). Not in the paper "
+                  "(protein, 1350).");
+        leave(prm);
+      }
+    leave(prm);
+
+    enter(prm, "Point");
+    for (const char *axis : {"x", "y", "z"})
+      declare(prm,
+              std::string("Axis ") + axis,
+              std::string(axis) == "z" ? "stress 0" : "stretch 1",
+              Anything(),
+              std::string("Material-point driver, diagonal F: 'stretch VALUE [curve]' prescribes "
+                          "the stretch along ") +
+                axis +
+                " (1 + curve (VALUE - 1)), 'stress VALUE [curve]' the Cauchy normal stress "
+                "[MPa] (traction free: 'stress 0').");
+    declare(prm,
+            "Deformation gradient",
+            "",
+            Anything(),
+            "Material-point driver: the full F (9 values, row-major) reached as I + curve (F - I); "
+            "replaces the Axis entries when given.");
+    declare(prm, "Deformation curve", "", Anything(), "Load curve of the Deformation gradient.");
+    declare(prm,
+            "Plasmin curve",
+            "",
+            Anything(),
+            "Load curve scaling c^pl of the material point (the plasmin solute's initial "
+            "concentration, or Thrombus/Plasmin concentration).");
+    declare(prm, "Fibroblast curve", "", Anything(), "Load curve scaling c^fb, likewise.");
+    declare(prm,
+            "Output file",
+            "point.csv",
+            Anything(),
+            "CSV of the material-point driver, in the output directory; per-direction tables "
+            "go beside it.");
+    leave(prm);
+
     enter(prm, "Time");
     declare(prm, "End time", "1", Double(0, inf), "End of the simulation [s].");
     declare(prm, "Initial step", "0.1", Double(0, inf), "First time step [s].");
@@ -487,6 +636,91 @@ namespace thrombosim
     p.material.p0               = prm.get_double("p0");
     p.material.p1               = prm.get_double("p1");
     prm.leave_subsection();
+    prm.leave_subsection();
+
+    prm.enter_subsection("Thrombus");
+    {
+      auto &t                    = p.thrombus;
+      t.fibres                   = prm.get_bool("Fibres");
+      t.tension_only             = prm.get_bool("Tension only");
+      t.merge_tolerance          = prm.get_double("Generation merge tolerance");
+      t.reactions_start          = prm.get_double("Reactions start");
+      t.plasmin_solute           = trim(prm.get("Plasmin solute"));
+      t.fibroblast_solute        = trim(prm.get("Fibroblast solute"));
+      t.plasmin_concentration    = prm.get_double("Plasmin concentration");
+      t.fibroblast_concentration = prm.get_double("Fibroblast concentration");
+      t.active_stress            = prm.get_double("Active stress");
+      t.active_stress_curve      = trim(prm.get("Active stress curve"));
+      for (const bool fibrin : {true, false})
+        {
+          const std::string name = fibrin ? "Fibrin" : "Collagen";
+          prm.enter_subsection(name);
+          Parameters::Fibre &f = fibrin ? t.fibrin : t.collagen;
+          f.k1                 = prm.get_double("k1");
+          f.k2                 = prm.get_double("k2");
+          f.prestretch         = prm.get_double("Prestretch");
+          f.rho0               = prm.get_double("Reference density");
+          f.rate               = prm.get_double("Rate constant");
+          f.gamma              = prm.get_integer("Gamma");
+          f.molar_mass         = prm.get_double("Molar mass");
+          const std::string rt = trim(prm.get("True density"));
+          if (rt == "inf" || rt == "infinity")
+            f.true_density = std::numeric_limits<double>::infinity();
+          else
+            {
+              const std::vector<double> v = parse_numbers(rt, "Thrombus/" + name + "/True density");
+              if (v.size() != 1 || !(v[0] > 0.))
+                throw InputError("Thrombus/" + name + "/True density: '" + rt +
+                                 "' must be a positive number or inf");
+              f.true_density = v[0];
+            }
+          if (!(f.rho0 > 0.) || !(f.molar_mass > 0.))
+            throw InputError("Thrombus/" + name +
+                             ": Reference density and Molar mass must be positive");
+          prm.leave_subsection();
+        }
+      for (const auto &[solute, what] : {std::make_pair(t.plasmin_solute, "Plasmin solute"),
+                                         std::make_pair(t.fibroblast_solute, "Fibroblast solute")})
+        if (!solute.empty())
+          {
+            bool known = false;
+            for (const auto &sol : p.solutes.list)
+              known = known || sol.name == solute;
+            if (!known)
+              throw InputError(std::string("Thrombus/") + what + ": '" + solute +
+                               "' is not in Solutes/Names");
+          }
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Point");
+    {
+      const char *axes[3] = {"x", "y", "z"};
+      for (unsigned int a = 0; a < 3; ++a)
+        {
+          const std::string              where = std::string("Point/Axis ") + axes[a];
+          const std::vector<std::string> w     = words(prm.get(std::string("Axis ") + axes[a]));
+          if (w.size() < 2 || w.size() > 3 || (w[0] != "stretch" && w[0] != "stress"))
+            throw InputError(where + ": '" + prm.get(std::string("Axis ") + axes[a]) +
+                             "' must read 'stretch VALUE [curve]' or 'stress VALUE [curve]'");
+          p.point.mode[a]  = w[0];
+          p.point.value[a] = parse_numbers(w[1], where)[0];
+          p.point.curve[a] = w.size() == 3 ? w[2] : "";
+          if (w[0] == "stretch" && !(p.point.value[a] > 0.))
+            throw InputError(where + ": the stretch must be positive");
+        }
+      p.point.deformation_gradient =
+        parse_numbers(prm.get("Deformation gradient"), "Point/Deformation gradient");
+      if (!p.point.deformation_gradient.empty() && p.point.deformation_gradient.size() != 9)
+        throw InputError("Point/Deformation gradient: needs 9 values (row-major), got " +
+                         std::to_string(p.point.deformation_gradient.size()));
+      p.point.deformation_curve = trim(prm.get("Deformation curve"));
+      p.point.plasmin_curve     = trim(prm.get("Plasmin curve"));
+      p.point.fibroblast_curve  = trim(prm.get("Fibroblast curve"));
+      p.point.output_file       = trim(prm.get("Output file"));
+      if (p.point.output_file.empty())
+        throw InputError("Point/Output file: must not be empty");
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("Time");

@@ -157,7 +157,35 @@ TEST(Jacobian, ThreeDimensionalWithSolutes)
   EXPECT_LT(e, 1e-6);
 }
 
-// Requirement: the same in axisymmetry.
+namespace
+{
+  // The thrombus: fibrin and collagen on the microsphere with fast kinetics (fibres change by
+  // O(1) within a step), low true densities (phi_s moves), gamma = 2 and 1, and active stress;
+  // plasmin(ogen) and fibroblasts are the solutes a and b, so that every reaction derivative
+  // (dS/dC incl. the masses, dS/dc, dphi_s/dC, dphi_s/dc) enters a block.
+  const char *thrombus = R"(
+subsection Thrombus
+  set Fibres = true
+  set Plasmin solute = a
+  set Fibroblast solute = b
+  set Active stress = 0.01
+  set Active stress curve = ramp
+  subsection Fibrin
+    set k1 = 0.2
+    set Rate constant = 2
+    set Gamma = 2
+    set True density = 20
+  end
+  subsection Collagen
+    set k1 = 0.3
+    set Rate constant = 0.05
+    set True density = 30
+  end
+end
+)";
+} // namespace
+
+// Requirement: the same in axisymmetry, without and with the thrombus and its reactions.
 TEST(Jacobian, AxisymmetricWithSolutes)
 {
   const char       *case_axi = R"(
@@ -204,6 +232,10 @@ end
   std::cout << "axisymmetric, two solutes: max over blocks |K - K_FD| / max |K| = " << e
             << std::endl;
   EXPECT_LT(e, 1e-6);
+  const double et = jacobian_error_text(std::string(case_axi) + sol + thrombus, {}, 2, 0.05);
+  std::cout << "axisymmetric thrombus with reactions: max over blocks |K - K_FD| / max |K| = " << et
+            << std::endl;
+  EXPECT_LT(et, 1e-6);
 }
 
 // Requirement: the Jacobian is exact on the cells of a mixture/solid interface too (a solid-only
@@ -257,6 +289,17 @@ end
 )";
   const double e            = jacobian_error_text(case_regions, {}, 2, 0.05);
   std::cout << "region interface, one solute: max over blocks |K - K_FD| / max |K| = " << e
+            << std::endl;
+  EXPECT_LT(e, 1e-6);
+}
+
+// Requirement (issue 4, test 3 in the assembled system): with the reactive fibre matrix the 3D
+// Jacobian equals central finite differences in every field block to 1e-6 relative. (Without
+// the dS/dc coupling the error is 0.2, without dphi_s/dF 1e-2: both are exercised.)
+TEST(Jacobian, ThreeDimensionalThrombusWithReactions)
+{
+  const double e = jacobian_error_text(std::string(case_3d) + solutes + thrombus, {}, 2, 0.05);
+  std::cout << "3D thrombus with reactions: max over blocks |K - K_FD| / max |K| = " << e
             << std::endl;
   EXPECT_LT(e, 1e-6);
 }

@@ -110,6 +110,54 @@ namespace thrombosim
       double      p1               = 0.91;
     } material;
 
+    /** One fibre family of the thrombus (MODEL.md sections 3, 4, 6). */
+    struct Fibre
+    {
+      double       k1           = 0.;
+      double       k2           = 0.;
+      double       prestretch   = 1.;
+      double       rho0         = 2.;   // ug/mm^3, not in the paper
+      double       rate         = 0.;   // k0, 1/s per nmol/mm^3
+      unsigned int gamma        = 1;    // mechanosensitivity exponent
+      double       molar_mass   = 0.;   // kDa = ug/nmol
+      double       true_density = 1350; // ug/mm^3, not in the paper; infinity: no volume effect
+    };
+
+    /**
+     * The thrombus material of the mixture cells: fibrin and collagen on the microsphere with
+     * their kinetics, and the active platelet stress (MODEL.md sections 3, 4).
+     */
+    struct Thrombus
+    {
+      bool        fibres          = false;
+      bool        tension_only    = true;
+      double      merge_tolerance = 1e-3;
+      double      reactions_start = 0.; // s; reactions off before
+      std::string plasmin_solute;       // a name of Solutes/Names, or empty
+      std::string fibroblast_solute;
+      double      plasmin_concentration    = 0.; // used without a plasmin solute
+      double      fibroblast_concentration = 0.;
+      double      active_stress            = 0.; // T^a, MPa
+      std::string active_stress_curve;
+      Fibre       fibrin{0.01, 0., 1.00, 2., 2.0e-4, 1, 340., 1350.};
+      Fibre       collagen{1.031, 6.559, 1.04, 2., 5.0, 1, 285., 1350.};
+    } thrombus;
+
+    /**
+     * The material-point driver (thrombosim point): per axis x, y, z of a diagonal F either a
+     * prescribed stretch or a prescribed Cauchy normal stress; or a full prescribed F.
+     */
+    struct PointDriver
+    {
+      std::array<std::string, 3> mode{{"stretch", "stretch", "stress"}};
+      std::array<double, 3>      value{{1., 1., 0.}};
+      std::array<std::string, 3> curve;
+      std::vector<double>        deformation_gradient; // 9 values, row-major; empty: by axis
+      std::string                deformation_curve;
+      std::string                plasmin_curve, fibroblast_curve;
+      std::string                output_file = "point.csv";
+    } point;
+
     struct Time
     {
       double              end_time        = 1.;

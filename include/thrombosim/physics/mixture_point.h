@@ -64,14 +64,16 @@ namespace thrombosim::physics
 
   /**
    * Evaluates the outputs (layout above) at inputs @p x (layout above) and the referential
-   * solid volume fraction @p phi_s. @p out must have n_point_outputs entries. Written with
-   * plain arrays so that any Sacado Fad type works (deal.II's tensors know only some of them).
+   * solid volume fraction @p phi_s (a number of the same type when the reactions make it depend
+   * on the state, so that its sensitivity can be chained in). @p out must have n_point_outputs
+   * entries. Written with plain arrays so that any Sacado Fad type works (deal.II's tensors know
+   * only some of them).
    */
-  template <typename Number>
+  template <typename Number, typename PhiNumber = double>
   void
   evaluate_mixture_point(const MixtureTransport    &t,
                          const std::vector<Number> &x,
-                         const double               phi_s,
+                         const PhiNumber           &phi_s,
                          std::vector<Number>       &out)
   {
     using std::pow;
