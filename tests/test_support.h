@@ -38,14 +38,16 @@ namespace thrombosim::testing
     return s.str();
   }
 
-  /** The numeric rows of a CSV file written by a run (its header line skipped). */
+  /** The numeric rows of a CSV file written by a run ('#' lines and the header skipped). */
   inline std::vector<std::vector<double>>
   read_csv_rows(const std::string &path)
   {
     std::vector<std::vector<double>> rows;
     std::istringstream               in(read_text(path));
     std::string                      line;
-    std::getline(in, line); // header
+    while (std::getline(in, line) && !line.empty() && line[0] == '#')
+      continue;
+    // line is the header
     while (std::getline(in, line))
       if (!line.empty())
         {

@@ -285,7 +285,8 @@ end
 
 // Requirement: two MPI ranks give the one-rank answer to solver tolerance (1e-9 relative to
 // each column's magnitude; the direct solver's round-off depends on the dof numbering), with a
-// solute, deformation, flow and a solid-only region; both write their VTU series.
+// solute, deformation, flow, a solid-only region and the thrombus with fast lysis and
+// deposition (per-direction densities at the probes compared too); both write their VTU series.
 TEST(Parallel, TwoRanksMatchOne)
 {
   const fs::path d = scratch("mpi");
@@ -329,6 +330,17 @@ subsection Boundary conditions
   set Fluid pressure = 5 0; 3 0
   set Concentration = 5 pl 2.5e-3
 end
+subsection Thrombus
+  set Fibres = true
+  set Plasmin solute = pl
+  set Fibroblast concentration = 1e-3
+  subsection Fibrin
+    set Rate constant = 20
+  end
+  subsection Collagen
+    set Rate constant = 0.1
+  end
+end
 subsection Output
   set Probes = a: 0.3 0.4 0.9; b: 0.9 0.1 0.2
   set Boundary reports = 1, 4, 5
@@ -351,7 +363,11 @@ end
   EXPECT_NE(read_text((d / "np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "np2" / "solution-00000.0001.vtu"));
   EXPECT_TRUE(fs::exists(d / "np2" / "solution.pvd"));
-  for (const std::string f : {"probes.csv", "boundaries.csv", "amounts.csv"})
+  for (const std::string f : {"probes.csv",
+                              "boundaries.csv",
+                              "amounts.csv",
+                              "probe_a_fibrin.csv",
+                              "probe_b_collagen.csv"})
     {
       const auto a = read_csv_rows((d / "np1" / f).string());
       const auto b = read_csv_rows((d / "np2" / f).string());
