@@ -77,3 +77,13 @@ target_link_libraries(bench_consolidation thrombosim_lib)
 target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_consolidation)
 add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:thrombosim>)
+
+# The study scripts (Python 3, matplotlib from Debian): the sweep runner and the figures of the
+# sensitivity study (quick mode), with the check that every panel is a real image.
+add_test(NAME sweep
+  COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
+          ${CMAKE_SOURCE_DIR}/tests/scripts/test_sweep.py ${CMAKE_BINARY_DIR}/sweep-test)
+add_test(NAME figures
+  COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
+          sh -c "${CMAKE_SOURCE_DIR}/scripts/figures sensitivity --quick --jobs 2 --out ${CMAKE_BINARY_DIR}/figures-test && ${CMAKE_SOURCE_DIR}/scripts/check-figures ${CMAKE_BINARY_DIR}/figures-test/figures")
+set_tests_properties(figures PROPERTIES TIMEOUT 300 PROCESSORS 2)
