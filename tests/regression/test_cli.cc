@@ -363,6 +363,10 @@ end
   EXPECT_NE(read_text((d / "np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "np2" / "solution-00000.0001.vtu"));
   EXPECT_TRUE(fs::exists(d / "np2" / "solution.pvd"));
+  // The thrombus fields are in the ParaView output.
+  const std::string pvtu = read_text((d / "np2" / "solution-00000.pvtu").string());
+  for (const char *field : {"rho_f", "rho_c", "phi_s", "fibrin_stretch", "collagen_stretch"})
+    EXPECT_NE(pvtu.find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
   for (const std::string f : {"probes.csv",
                               "boundaries.csv",
                               "amounts.csv",

@@ -265,10 +265,11 @@ TEST(FibreFamily, ExprelAccurate)
 
 // Requirement: ground (neo-Hookean) + one quadratic fibre generation (k2 = 0, no tension
 // cut-off, so the fibre integrand is a degree-4 polynomial the rule integrates exactly) give
-// W, S and CC equal to their closed forms in uniaxial, equibiaxial and simple-shear
-// deformation: S^f = (m/rho0) k1 a [a (tr C I + 2 C)/15 - I/3], a = lambda_p^2/IV_g;
-// 1e-13 relative covers the round-off of the 45-direction sums.
-TEST(FibreFamily, ClosedFormsUniaxialEquibiaxialShear)
+// W, S and CC equal to their closed forms in uniaxial, equibiaxial, strip biaxial (the
+// sensitivity study's 1.25 : 1 with a contracted z) and simple-shear deformation: S^f = (m/rho0) k1
+// a [a (tr C I + 2 C)/15 - I/3], a = lambda_p^2/IV_g; 1e-13 relative covers the round-off of the
+// 45-direction sums.
+TEST(FibreFamily, ClosedFormsUniaxialEquibiaxialStripShear)
 {
   const double       m = 1.3, IV_g = 1.05, lambda_p = 1.02, k1 = 0.5;
   const double       a = lambda_p * lambda_p / IV_g;
@@ -280,9 +281,10 @@ TEST(FibreFamily, ClosedFormsUniaxialEquibiaxialShear)
   const auto       II = dealii::identity_tensor<3>();
 
   const double                                               gamma = 0.3;
-  const std::array<std::pair<const char *, Tensor<2, 3>>, 3> cases{
+  const std::array<std::pair<const char *, Tensor<2, 3>>, 4> cases{
     {{"uniaxial", diag(1.2, 0.93, 0.93)},
      {"equibiaxial", diag(1.1, 1.1, 0.85)},
+     {"strip biaxial", diag(1.25, 1., 0.82)},
      {"simple shear", make_F({{1., gamma, 0., 0., 1., 0., 0., 0., 1.}})}}};
 
   for (const auto &c : cases)
