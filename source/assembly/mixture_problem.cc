@@ -71,8 +71,14 @@
 #include <thrombosim/physics/mixture_point.h>
 #include <thrombosim/thrombosim.h>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Epetra_CrsMatrix.h>
+#include <Epetra_LinearProblem.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -108,7 +114,10 @@ namespace thrombosim
                       std::vector<double>             &D)
     {
       const unsigned int nx = x.size(), no = out.size(), nv = nx + 1;
-      std::vector<AD>    xa(nx), oa(no);
+      // Kept between calls: no allocation per quadrature point.
+      static thread_local std::vector<AD> xa, oa;
+      xa.resize(nx);
+      oa.resize(no);
       for (unsigned int i = 0; i < nx; ++i)
         xa[i] = AD(nv, i, x[i]);
       const AD phi(nv, nx, phi_s);
@@ -122,9 +131,26 @@ namespace thrombosim
         }
     }
 
+    /**
+     * The last evaluation of the reactive fibres at a point: the exact inputs (C, c_pl, c_fb,
+     * the reaction step and the active stress, which with C fix the stress before the fibres
+     * are added) and the results. The fibres are a pure function of these and of the history
+     * at t_n, so an evaluation with the same inputs (the converged state is evaluated again for
+     * the reports, the amounts and the commit) reuses them. Invalid after a commit.
+     */
+    struct FibreCache
+    {
+      bool                                valid         = false;
+      bool                                trial_matches = false; // the trial block is from it
+      std::array<double, 10>              key{};
+      materials::StressResponse<double>   r;
+      materials::ReactionResponse<double> reaction;
+    };
+
     /** Quadrature-point history: the converged state of the last step. */
     struct PointHistory
     {
+      FibreCache          fibre_cache;
       double              J_n     = 1.;
       double              phi_s_n = 0.;
       double              phi_s   = 0.;
@@ -148,6 +174,48 @@ namespace thrombosim
       std::vector<double>                 x, out, D, D_phi;
       materials::ReactionResponse<double> reaction;
     };
+
+    /**
+     * row[j] += sum_k a[k] d[k][j], j < n, for K = 1..4 terms: the row updates of the cell
+     * matrix. Out of line with restrict-qualified pointers and split at an even count, so that
+     * the compiler vectorises the main loop (the same operations per entry as a plain loop).
+     */
+    template <unsigned int K>
+    __attribute__((noinline)) void
+    add_rows(double *__restrict row,
+             const double *const (&d)[K],
+             const double (&a)[K],
+             const unsigned int n)
+    {
+      const double *__restrict d0 = d[0];
+      const double *__restrict d1 = d[K > 1 ? 1 : 0];
+      const double *__restrict d2 = d[K > 2 ? 2 : 0];
+      const double *__restrict d3 = d[K > 3 ? 3 : 0];
+      const double a0 = a[0], a1 = a[K > 1 ? 1 : 0], a2 = a[K > 2 ? 2 : 0], a3 = a[K > 3 ? 3 : 0];
+      const unsigned int n2 = n & ~1u;
+      for (unsigned int j = 0; j < n2; ++j)
+        {
+          double v = a0 * d0[j];
+          if constexpr (K > 1)
+            v += a1 * d1[j];
+          if constexpr (K > 2)
+            v += a2 * d2[j];
+          if constexpr (K > 3)
+            v += a3 * d3[j];
+          row[j] += v;
+        }
+      for (unsigned int j = n2; j < n; ++j)
+        {
+          double v = a0 * d0[j];
+          if constexpr (K > 1)
+            v += a1 * d1[j];
+          if constexpr (K > 2)
+            v += a2 * d2[j];
+          if constexpr (K > 3)
+            v += a3 * d3[j];
+          row[j] += v;
+        }
+    }
 
     /** The 3x3 gradient of a dim-vector field, with the hoop term u_r/R in axisymmetry. */
     template <int dim>
@@ -256,6 +324,56 @@ namespace thrombosim
 
     CellDataStorage<typename Triangulation<dim>::cell_iterator, PointHistory> history;
 
+    /** The direct solver, its linear problem and the matrix it was set up for. */
+    std::unique_ptr<Epetra_LinearProblem> direct_problem;
+    std::unique_ptr<Amesos_BaseSolver>    direct_solver;
+    const Epetra_CrsMatrix               *direct_matrix = nullptr;
+
+    /** FE values on cells and faces, built on first use and kept for the run. */
+    std::unique_ptr<hp::FEValues<dim>>     cached_cell_values;
+    std::unique_ptr<hp::FEFaceValues<dim>> cached_face_values;
+    /** Point values and gradients of the fields, reused from cell to cell. */
+    std::vector<dealii::Vector<double>>      scratch_values;
+    std::vector<std::vector<Tensor<1, dim>>> scratch_gradients;
+
+    hp::FEValues<dim> &
+    cell_values()
+    {
+      if (!cached_cell_values)
+        cached_cell_values =
+          std::make_unique<hp::FEValues<dim>>(mapping,
+                                              fe,
+                                              quadrature,
+                                              update_values | update_gradients |
+                                                update_quadrature_points | update_JxW_values);
+      return *cached_cell_values;
+    }
+    hp::FEFaceValues<dim> &
+    face_values()
+    {
+      if (!cached_face_values)
+        cached_face_values =
+          std::make_unique<hp::FEFaceValues<dim>>(mapping,
+                                                  fe,
+                                                  face_quadrature,
+                                                  update_values | update_gradients |
+                                                    update_quadrature_points |
+                                                    update_normal_vectors | update_JxW_values);
+      return *cached_face_values;
+    }
+    /** Sizes @p vals and @p grads for @p nq points of @p n_comp components (no-op if they fit). */
+    static void
+    resize_point_data(const unsigned int                        nq,
+                      const unsigned int                        n_comp,
+                      std::vector<dealii::Vector<double>>      &vals,
+                      std::vector<std::vector<Tensor<1, dim>>> &grads)
+    {
+      if (vals.size() != nq || (nq > 0 && vals[0].size() != n_comp))
+        vals.assign(nq, dealii::Vector<double>(n_comp));
+      if (grads.size() != nq || (nq > 0 && grads[0].size() != n_comp))
+        grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+    }
+
     double              time = 0., dt = 1.;
     double              reaction_dt = 0.; // the part of the step with reactions on
     std::string         history_report;   // memory of the fibre history, after each commit
@@ -273,6 +391,11 @@ namespace thrombosim
     setup_history();
     void
     compute_dirichlet_targets(const double t);
+    /** The dofs of boundary @p id in the components of @p mask (cached: the mesh is fixed). */
+    const std::vector<types::global_dof_index> &
+    boundary_dofs(const types::boundary_id id, const ComponentMask &mask);
+    std::map<std::pair<types::boundary_id, std::vector<bool>>, std::vector<types::global_dof_index>>
+      boundary_dof_cache;
     void
     make_constraints(const bool homogeneous);
     /**
@@ -772,9 +895,10 @@ namespace thrombosim
                   h->fibres = std::make_unique<materials::ReactiveFibrePointState>();
                   fibres->initialize(*h->fibres);
                 }
-              h->J_n     = 1.;
-              h->phi_s   = par.material.phi_s0;
-              h->phi_s_n = par.material.phi_s0;
+              h->fibre_cache.valid = false;
+              h->J_n               = 1.;
+              h->phi_s             = par.material.phi_s0;
+              h->phi_s_n           = par.material.phi_s0;
               h->storage_n.assign(1 + n_solutes, 1. - par.material.phi_s0);
               for (unsigned int k = 0; k < n_solutes; ++k)
                 h->storage_n[1 + k] *= par.solutes.list[k].initial;
@@ -799,12 +923,8 @@ namespace thrombosim
         ComponentMask mask(n_components, false);
         mask.set(component_of(e.component), true);
         const double v = e.value * curves.get(e.curve).value(t);
-        VectorTools::interpolate_boundary_values(mapping,
-                                                 dof_handler,
-                                                 e.boundary_id,
-                                                 Functions::ConstantFunction<dim>(v, n_components),
-                                                 dirichlet_targets,
-                                                 mask);
+        for (const auto dof : boundary_dofs(e.boundary_id, mask))
+          dirichlet_targets[dof] = v;
       }
     // A prescribed fluid pressure p is continuous with a bath holding the boundary's
     // concentrations c*: p-tilde = p - R theta Phi sum c* (MODEL.md section 7).
@@ -813,12 +933,8 @@ namespace thrombosim
         double v = e.value * curves.get(e.curve).value(t);
         for (unsigned int k = 0; k < n_solutes; ++k)
           v -= transport.R_theta_Phi * bath_concentration(k, e.boundary_id, t);
-        VectorTools::interpolate_boundary_values(mapping,
-                                                 dof_handler,
-                                                 e.boundary_id,
-                                                 Functions::ConstantFunction<dim>(v, n_components),
-                                                 dirichlet_targets,
-                                                 fe.component_mask(pressure));
+        for (const auto dof : boundary_dofs(e.boundary_id, fe.component_mask(pressure)))
+          dirichlet_targets[dof] = v;
       }
     // Prescribed concentrations; a load curve at 0 switches the condition off (no flux).
     for (const BoundaryEntry &e : par.bc.concentration)
@@ -848,13 +964,8 @@ namespace thrombosim
           }
         ComponentMask mask(n_components, false);
         mask.set(dim + 1 + solute_index(e.component), true);
-        VectorTools::interpolate_boundary_values(mapping,
-                                                 dof_handler,
-                                                 e.boundary_id,
-                                                 Functions::ConstantFunction<dim>(e.value * f,
-                                                                                  n_components),
-                                                 dirichlet_targets,
-                                                 mask);
+        for (const auto dof : boundary_dofs(e.boundary_id, mask))
+          dirichlet_targets[dof] = e.value * f;
       }
     // Solutes held fixed: every dof of the field.
     {
@@ -896,6 +1007,34 @@ namespace thrombosim
                       dirichlet_targets[dofs[i]] = 0.;
                 }
       }
+  }
+
+  template <int dim>
+  const std::vector<types::global_dof_index> &
+  MixtureProblem<dim>::boundary_dofs(const types::boundary_id id, const ComponentMask &mask)
+  {
+    std::vector<bool> selected(mask.size());
+    for (unsigned int c = 0; c < mask.size(); ++c)
+      selected[c] = mask[c];
+    auto it = boundary_dof_cache.find({id, selected});
+    if (it == boundary_dof_cache.end())
+      {
+        // The dofs that interpolate_boundary_values sets: with a constant function each gets
+        // the constant, so the list is all that depends on the mesh.
+        std::map<types::global_dof_index, double> values;
+        VectorTools::interpolate_boundary_values(mapping,
+                                                 dof_handler,
+                                                 id,
+                                                 Functions::ConstantFunction<dim>(1., mask.size()),
+                                                 values,
+                                                 mask);
+        std::vector<types::global_dof_index> dofs;
+        dofs.reserve(values.size());
+        for (const auto &entry : values)
+          dofs.push_back(entry.first);
+        it = boundary_dof_cache.emplace(std::make_pair(id, selected), std::move(dofs)).first;
+      }
+    return it->second;
   }
 
   template <int dim>
@@ -993,14 +1132,31 @@ namespace thrombosim
           concentration(values, plasmin_index, par.thrombus.plasmin_concentration);
         const double c_fb =
           concentration(values, fibroblast_index, par.thrombus.fibroblast_concentration);
-        fibres->evaluate(C,
-                         c_pl,
-                         c_fb,
-                         react_dt,
-                         h->fibres->old,
-                         r,
-                         e.reaction,
-                         write_trial ? &h->fibres->trial : nullptr);
+        FibreCache                  &fc  = h->fibre_cache;
+        const std::array<double, 10> key = {
+          {C[0][0], C[1][1], C[2][2], C[0][1], C[0][2], C[1][2], c_pl, c_fb, react_dt, T_a}};
+        if (fc.valid && std::memcmp(key.data(), fc.key.data(), sizeof(key)) == 0 &&
+            (fc.trial_matches || !write_trial))
+          {
+            r          = fc.r;
+            e.reaction = fc.reaction;
+          }
+        else
+          {
+            fibres->evaluate(C,
+                             c_pl,
+                             c_fb,
+                             react_dt,
+                             h->fibres->old,
+                             r,
+                             e.reaction,
+                             write_trial ? &h->fibres->trial : nullptr);
+            fc.valid         = true;
+            fc.trial_matches = write_trial;
+            fc.key           = key;
+            fc.r             = r;
+            fc.reaction      = e.reaction;
+          }
         e.phi_s = e.reaction.phi_s;
       }
     else
@@ -1093,21 +1249,12 @@ namespace thrombosim
       jacobian = 0.;
     residual = 0.;
 
-    const unsigned int    n_comp = dim + 1 + n_solutes;
-    const unsigned int    N      = n_solutes;
-    const unsigned int    nx     = physics::n_point_inputs(N);
-    const unsigned int    no     = physics::n_point_outputs(N);
-    hp::FEValues<dim>     hp_fe_values(mapping,
-                                   fe,
-                                   quadrature,
-                                   update_values | update_gradients | update_quadrature_points |
-                                     update_JxW_values);
-    hp::FEFaceValues<dim> hp_face_values(mapping,
-                                         fe,
-                                         face_quadrature,
-                                         update_values | update_gradients |
-                                           update_quadrature_points | update_normal_vectors |
-                                           update_JxW_values);
+    const unsigned int     n_comp         = dim + 1 + n_solutes;
+    const unsigned int     N              = n_solutes;
+    const unsigned int     nx             = physics::n_point_inputs(N);
+    const unsigned int     no             = physics::n_point_outputs(N);
+    hp::FEValues<dim>     &hp_fe_values   = cell_values();
+    hp::FEFaceValues<dim> &hp_face_values = face_values();
 
     std::map<types::boundary_id, double> pressure_at, flux_at;
     // (boundary, solute) -> prescribed outward solute flux
@@ -1120,19 +1267,22 @@ namespace thrombosim
       solute_flux_at[{e.boundary_id, solute_index(e.component)}] +=
         e.value * curves.get(e.curve).value(time);
 
-    FullMatrix<double>                       cell_matrix;
-    dealii::Vector<double>                   cell_rhs;
-    std::vector<types::global_dof_index>     dofs;
-    std::vector<dealii::Vector<double>>      vals;
-    std::vector<std::vector<Tensor<1, dim>>> grads;
-    // Per-dof shape data at one quadrature point.
-    std::vector<unsigned int>          comp;
-    std::vector<Tensor<2, 3>>          G, GS;
-    std::vector<SymmetricTensor<2, 3>> dE, CC_dE;
-    std::vector<double>                N_val;
-    std::vector<Tensor<1, 3>>          gradN;
-    std::vector<double>                Dj; // d out / d dof_j, n x no
-    PointEvaluation                    e;
+    FullMatrix<double>                        cell_matrix;
+    dealii::Vector<double>                    cell_rhs;
+    std::vector<types::global_dof_index>      dofs;
+    std::vector<dealii::Vector<double>>      &vals  = scratch_values;
+    std::vector<std::vector<Tensor<1, dim>>> &grads = scratch_gradients;
+    // Per-dof shape data at one quadrature point: the value and the 3D-embedded gradient.
+    std::vector<unsigned int> comp;
+    std::vector<double>       N_val;
+    std::vector<Tensor<1, 3>> gradN;
+    // d out / d dof_j, output-major (Dj[o * n + j]). For the stress outputs o < 9 it holds the
+    // whole linearised first Piola stress, solid part included (see Q below).
+    std::vector<double> Dj;
+    PointEvaluation     e;
+    // The same on faces.
+    std::vector<dealii::Vector<double>>      fvals;
+    std::vector<std::vector<Tensor<1, dim>>> fgrads;
 
     bool        failed = false;
     std::string failure;
@@ -1150,15 +1300,10 @@ namespace thrombosim
         cell_rhs.reinit(n);
         dofs.resize(n);
         cell->get_dof_indices(dofs);
-        vals.assign(nq, dealii::Vector<double>(n_comp));
-        grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+        resize_point_data(nq, n_comp, vals, grads);
         fv.get_function_values(state_ghosted, vals);
         fv.get_function_gradients(state_ghosted, grads);
         comp.resize(n);
-        G.resize(n);
-        GS.resize(n);
-        dE.resize(n);
-        CC_dE.resize(n);
         N_val.resize(n);
         gradN.resize(n);
         Dj.resize(n * no);
@@ -1182,8 +1327,7 @@ namespace thrombosim
                                with_matrix,
                                e,
                                is_solid(cell));
-                const Tensor<2, 3> FT = transpose(e.F);
-                Tensor<2, 3>       P  = e.F * Tensor<2, 3>(e.S);
+                Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
                 for (unsigned int a = 0; a < 3; ++a)
                   for (unsigned int b = 0; b < 3; ++b)
                     P[a][b] += e.out[3 * a + b];
@@ -1191,22 +1335,24 @@ namespace thrombosim
 
                 for (unsigned int i = 0; i < n; ++i)
                   {
+                    N_val[i] = fv.shape_value(i, q);
+                    gradN[i] = embed_vector<dim>(fv.shape_grad(i, q));
+                  }
+                for (unsigned int i = 0; i < n; ++i)
+                  {
                     const unsigned int c = comp[i];
                     if (c < dim)
                       {
-                        G[i]                    = 0;
-                        const Tensor<1, dim> gN = fv.shape_grad(i, q);
+                        // P : G_i with G_i = e_c (x) Grad N_i (+ the hoop entry N_i / R).
+                        double s = 0.;
                         for (unsigned int b = 0; b < dim; ++b)
-                          G[i][c][b] = gN[b];
+                          s += P[c][b] * gradN[i][b];
                         if (axisymmetric && c == 0)
-                          G[i][2][2] = fv.shape_value(i, q) / R;
-                        dE[i] = symmetrize(FT * G[i]);
-                        cell_rhs(i) -= scalar_product(P, G[i]) * w;
+                          s += P[2][2] * (N_val[i] / R);
+                        cell_rhs(i) -= s * w;
                       }
                     else
                       {
-                        N_val[i] = fv.shape_value(i, q);
-                        gradN[i] = embed_vector<dim>(fv.shape_grad(i, q));
                         // storage and flux outputs of this field
                         const unsigned int f        = c - dim; // 0: fluid, 1 + k: solute k
                         const unsigned int os       = f == 0 ? 9 : 13 + (f - 1);
@@ -1220,72 +1366,117 @@ namespace thrombosim
                 if (!with_matrix)
                   continue;
 
+                // The linearised first Piola stress for a displacement gradient G is
+                //   dP(G) = D_P : G + G S + F (CC : sym(F^T G)),
+                // and the u rows take G_i : dP(G_j) (because sym(F^T G_i) : A = G_i : F A for
+                // a symmetric A). dP is linear in G: Q[3a+b] = dP(e_a (x) e_b), so that a
+                // u dof, whose G_j has one row (plus the hoop entry), needs 3 (4) terms.
+                const double      *D = e.D.data();
+                double             Q[9][9];
+                const Tensor<2, 3> FT = transpose(e.F);
+                for (unsigned int a = 0; a < 3; ++a)
+                  for (unsigned int b = 0; b < 3; ++b)
+                    {
+                      double *q_ab = Q[3 * a + b];
+                      // sym(F^T (e_a (x) e_b)) = sym(F[a][.] (x) e_b)
+                      SymmetricTensor<2, 3> dE;
+                      for (unsigned int r = 0; r < 3; ++r)
+                        dE[r][b] += (r == b ? 1. : 0.5) * FT[r][a];
+                      const Tensor<2, 3> T = e.F * Tensor<2, 3>(e.CC * dE);
+                      for (unsigned int r = 0; r < 3; ++r)
+                        for (unsigned int s = 0; s < 3; ++s)
+                          q_ab[3 * r + s] =
+                            D[(3 * r + s) * nx + 3 * a + b] + T[r][s] + (r == a ? e.S[b][s] : 0.);
+                    }
+
                 // Everything that depends on j alone.
-                const Tensor<2, 3> S_full(e.S);
                 for (unsigned int j = 0; j < n; ++j)
                   {
-                    double *d = &Dj[j * no];
-                    if (comp[j] < dim)
+                    const unsigned int c = comp[j];
+                    if (c < dim)
                       {
-                        CC_dE[j] = e.CC * dE[j];
-                        GS[j]    = G[j] * S_full;
-                        for (unsigned int o = 0; o < no; ++o)
+                        // the non-zero entries of G_j: (c, b) and the hoop entry (2, 2)
+                        unsigned int idx[4];
+                        double       v[4];
+                        unsigned int m = 0;
+                        for (unsigned int b = 0; b < dim; ++b, ++m)
                           {
-                            const double *row = &e.D[o * nx];
-                            double        v   = 0.;
-                            for (unsigned int a = 0; a < 3; ++a)
-                              for (unsigned int b = 0; b < 3; ++b)
-                                v += row[3 * a + b] * G[j][a][b];
-                            d[o] = v;
+                            idx[m] = 3 * c + b;
+                            v[m]   = gradN[j][b];
+                          }
+                        if (axisymmetric && c == 0)
+                          {
+                            idx[m] = 8;
+                            v[m]   = N_val[j] / R;
+                            ++m;
+                          }
+                        for (unsigned int o = 0; o < 9; ++o)
+                          {
+                            double s = 0.;
+                            for (unsigned int k = 0; k < m; ++k)
+                              s += v[k] * Q[idx[k]][o];
+                            Dj[o * n + j] = s;
+                          }
+                        for (unsigned int o = 9; o < no; ++o)
+                          {
+                            const double *row = &D[o * nx];
+                            double        s   = 0.;
+                            for (unsigned int k = 0; k < m; ++k)
+                              s += v[k] * row[idx[k]];
+                            Dj[o * n + j] = s;
                           }
                       }
                     else
                       {
-                        const unsigned int f  = comp[j] - dim;
+                        const unsigned int f  = c - dim;
                         const unsigned int iv = f == 0 ? 9 : 13 + (f - 1);
                         const unsigned int ig = f == 0 ? 10 : 13 + N + 3 * (f - 1);
+                        const double       nj = N_val[j];
+                        const double       g0 = gradN[j][0], g1 = gradN[j][1], g2 = gradN[j][2];
                         for (unsigned int o = 0; o < no; ++o)
                           {
-                            const double *row = &e.D[o * nx];
-                            d[o]              = row[iv] * N_val[j] + row[ig] * gradN[j][0] +
-                                   row[ig + 1] * gradN[j][1] + row[ig + 2] * gradN[j][2];
+                            const double *row = &D[o * nx];
+                            Dj[o * n + j] =
+                              row[iv] * nj + row[ig] * g0 + row[ig + 1] * g1 + row[ig + 2] * g2;
                           }
                       }
                   }
                 for (unsigned int i = 0; i < n; ++i)
                   {
-                    const unsigned int ci = comp[i];
+                    const unsigned int ci  = comp[i];
+                    double *const      row = &cell_matrix(i, 0);
                     if (ci < dim)
                       {
-                        for (unsigned int j = 0; j < n; ++j)
-                          {
-                            const double *d = &Dj[j * no];
-                            double        k = 0.;
-                            for (unsigned int a = 0; a < 3; ++a)
-                              for (unsigned int b = 0; b < 3; ++b)
-                                k += G[i][a][b] * d[3 * a + b];
-                            if (comp[j] < dim)
-                              k += scalar_product(G[i], GS[j]) + dE[i] * CC_dE[j];
-                            cell_matrix(i, j) += k * w;
-                          }
+                        // G_i : dP_j over the non-zero entries of G_i
+                        const double *d0 = &Dj[(3 * ci) * n];
+                        const double *d1 = &Dj[(3 * ci + 1) * n];
+                        const double  a0 = gradN[i][0] * w, a1 = gradN[i][1] * w;
+                        if (dim == 3)
+                          add_rows<3>(row,
+                                      {d0, d1, &Dj[(3 * ci + 2) * n]},
+                                      {a0, a1, gradN[i][2] * w},
+                                      n);
+                        else
+                          add_rows<2>(row, {d0, d1}, {a0, a1}, n);
+                        if (axisymmetric && ci == 0)
+                          add_rows<1>(row, {&Dj[8 * n]}, {N_val[i] / R * w}, n);
                       }
                     else
                       {
                         const unsigned int f  = ci - dim;
                         const unsigned int os = f == 0 ? 9 : 13 + (f - 1);
                         const unsigned int of = f == 0 ? 10 : 13 + N + 3 * (f - 1);
-                        for (unsigned int j = 0; j < n; ++j)
-                          {
-                            const double *d = &Dj[j * no];
-                            const double  k = N_val[i] * d[os] -
-                                             dt * (gradN[i][0] * d[of] + gradN[i][1] * d[of + 1] +
-                                                   gradN[i][2] * d[of + 2]);
-                            cell_matrix(i, j) += k * w;
-                          }
+                        add_rows<4>(
+                          row,
+                          {&Dj[os * n], &Dj[of * n], &Dj[(of + 1) * n], &Dj[(of + 2) * n]},
+                          {N_val[i] * w,
+                           -dt * w * gradN[i][0],
+                           -dt * w * gradN[i][1],
+                           -dt * w * gradN[i][2]},
+                          n);
                       }
                   }
               }
-
             // Boundary terms: follower pressure, prescribed fluid and solute fluxes.
             for (const auto f : cell->face_indices())
               {
@@ -1300,11 +1491,9 @@ namespace thrombosim
                 if (pit == pressure_at.end() && fit == flux_at.end() && !any_solute_flux)
                   continue;
                 hp_face_values.reinit(cell, f);
-                const FEFaceValues<dim>            &ff = hp_face_values.get_present_fe_values();
-                const unsigned int                  nf = ff.n_quadrature_points;
-                std::vector<dealii::Vector<double>> fvals(nf, dealii::Vector<double>(n_comp));
-                std::vector<std::vector<Tensor<1, dim>>> fgrads(
-                  nf, std::vector<Tensor<1, dim>>(n_comp));
+                const FEFaceValues<dim> &ff = hp_face_values.get_present_fe_values();
+                const unsigned int       nf = ff.n_quadrature_points;
+                resize_point_data(nf, n_comp, fvals, fgrads);
                 ff.get_function_values(state_ghosted, fvals);
                 ff.get_function_gradients(state_ghosted, fgrads);
                 for (unsigned int q = 0; q < nf; ++q)
@@ -1344,6 +1533,8 @@ namespace thrombosim
                         cell_rhs(i) -= ff.shape_value(i, q) * t[comp[i]] * w;
                     if (!with_matrix)
                       continue;
+                    for (unsigned int i = 0; i < n; ++i)
+                      N_val[i] = ff.shape_value(i, q);
                     for (unsigned int j = 0; j < n; ++j)
                       {
                         const unsigned int cj = comp[j];
@@ -1354,13 +1545,13 @@ namespace thrombosim
                         for (unsigned int b = 0; b < dim; ++b)
                           Gj[cj][b] = gN[b];
                         if (axisymmetric && cj == 0)
-                          Gj[2][2] = ff.shape_value(j, q) / x[0];
+                          Gj[2][2] = N_val[j] / x[0];
                         const Tensor<2, 3> Lj = Gj * F_inv;
                         const Tensor<1, 3> dt_vec =
                           (pn * J) * (trace(Lj) * FinvTN - transpose(Lj) * FinvTN);
                         for (unsigned int i = 0; i < n; ++i)
                           if (comp[i] < dim)
-                            cell_matrix(i, j) += ff.shape_value(i, q) * dt_vec[comp[i]] * w;
+                            cell_matrix(i, j) += N_val[i] * dt_vec[comp[i]] * w;
                       }
                   }
               }
@@ -1417,10 +1608,31 @@ namespace thrombosim
     newton_update = 0.;
     if (par.solver.type == "direct")
       {
-        SolverControl                                  control(1, 0);
-        TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
-        TrilinosWrappers::SolverDirect                 direct(control, data);
-        direct.solve(jacobian, newton_update, rhs);
+        // KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping the solver:
+        // the ordering (symbolic factorisation) depends on the sparsity pattern alone, which
+        // is fixed, so only the numeric factorisation (with pivoting) is redone per solve.
+        const Epetra_CrsMatrix &A = jacobian.trilinos_matrix();
+        if (!direct_solver || direct_matrix != &A)
+          {
+            direct_solver.reset();
+            direct_problem =
+              std::make_unique<Epetra_LinearProblem>(const_cast<Epetra_CrsMatrix *>(&A),
+                                                     &newton_update.trilinos_vector(),
+                                                     &rhs.trilinos_vector());
+            Amesos factory;
+            direct_solver.reset(factory.Create("Amesos_Klu", *direct_problem));
+            AssertThrow(direct_solver != nullptr,
+                        ExcMessage("Trilinos was not configured with Amesos_Klu"));
+            const int ierr = direct_solver->SymbolicFactorization();
+            AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
+            direct_matrix = &A;
+          }
+        direct_problem->SetLHS(&newton_update.trilinos_vector());
+        direct_problem->SetRHS(&rhs.trilinos_vector());
+        int ierr = direct_solver->NumericFactorization();
+        AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
+        ierr = direct_solver->Solve();
+        AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
       }
     else
       {
@@ -1576,23 +1788,18 @@ namespace thrombosim
                                       const double    react_dt,
                                       const bool      write_trial)
   {
-    hp::FEValues<dim>                        hp_fe_values(mapping,
-                                   fe,
-                                   quadrature,
-                                   update_values | update_gradients | update_quadrature_points |
-                                     update_JxW_values);
-    const unsigned int                       n_comp = dim + 1 + n_solutes;
-    std::vector<dealii::Vector<double>>      vals;
-    std::vector<std::vector<Tensor<1, dim>>> grads;
-    PointEvaluation                          e;
+    hp::FEValues<dim>                        &hp_fe_values = cell_values();
+    const unsigned int                        n_comp       = dim + 1 + n_solutes;
+    std::vector<dealii::Vector<double>>      &vals         = scratch_values;
+    std::vector<std::vector<Tensor<1, dim>>> &grads        = scratch_gradients;
+    PointEvaluation                           e;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && select(cell))
         {
           hp_fe_values.reinit(cell);
           const FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
           const unsigned int   nq = fv.n_quadrature_points;
-          vals.assign(nq, dealii::Vector<double>(n_comp));
-          grads.assign(nq, std::vector<Tensor<1, dim>>(n_comp));
+          resize_point_data(nq, n_comp, vals, grads);
           fv.get_function_values(solution_ghosted, vals);
           fv.get_function_gradients(solution_ghosted, grads);
           const auto hist = history.get_data(cell);
@@ -1629,6 +1836,7 @@ namespace thrombosim
                      h.J_n = e.J;
                      if (h.fibres && h.fibres->trial.valid)
                        {
+                         h.fibre_cache.valid = false;
                          fibres->commit(*h.fibres);
                          h.phi_s = h.fibres->old.phi_s;
                        }
