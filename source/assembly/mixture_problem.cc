@@ -150,13 +150,14 @@ namespace thrombosim
     /** Quadrature-point history: the converged state of the last step. */
     struct PointHistory
     {
-      FibreCache          fibre_cache;
       double              J_n     = 1.;
       double              phi_s_n = 0.;
       double              phi_s   = 0.;
       std::vector<double> storage_n; // (J - phi_s) and (J - phi_s) c_i at t_n
       /** Thrombus cells: the fibre histories (t_n) and the latest end-of-step trial. */
       std::unique_ptr<materials::ReactiveFibrePointState> fibres;
+      /** Thrombus cells: the latest fibre evaluation (allocated with fibres). */
+      std::unique_ptr<FibreCache> fibre_cache;
     };
 
     /**
@@ -892,13 +893,13 @@ namespace thrombosim
             {
               if (thrombus)
                 {
-                  h->fibres = std::make_unique<materials::ReactiveFibrePointState>();
+                  h->fibres      = std::make_unique<materials::ReactiveFibrePointState>();
+                  h->fibre_cache = std::make_unique<FibreCache>();
                   fibres->initialize(*h->fibres);
                 }
-              h->fibre_cache.valid = false;
-              h->J_n               = 1.;
-              h->phi_s             = par.material.phi_s0;
-              h->phi_s_n           = par.material.phi_s0;
+              h->J_n     = 1.;
+              h->phi_s   = par.material.phi_s0;
+              h->phi_s_n = par.material.phi_s0;
               h->storage_n.assign(1 + n_solutes, 1. - par.material.phi_s0);
               for (unsigned int k = 0; k < n_solutes; ++k)
                 h->storage_n[1 + k] *= par.solutes.list[k].initial;
@@ -1132,7 +1133,7 @@ namespace thrombosim
           concentration(values, plasmin_index, par.thrombus.plasmin_concentration);
         const double c_fb =
           concentration(values, fibroblast_index, par.thrombus.fibroblast_concentration);
-        FibreCache                  &fc  = h->fibre_cache;
+        FibreCache                  &fc  = *h->fibre_cache;
         const std::array<double, 10> key = {
           {C[0][0], C[1][1], C[2][2], C[0][1], C[0][2], C[1][2], c_pl, c_fb, react_dt, T_a}};
         if (fc.valid && std::memcmp(key.data(), fc.key.data(), sizeof(key)) == 0 &&
@@ -1836,7 +1837,7 @@ namespace thrombosim
                      h.J_n = e.J;
                      if (h.fibres && h.fibres->trial.valid)
                        {
-                         h.fibre_cache.valid = false;
+                         h.fibre_cache->valid = false;
                          fibres->commit(*h.fibres);
                          h.phi_s = h.fibres->old.phi_s;
                        }
