@@ -2,6 +2,7 @@
 
 // Helpers shared by the tests: run a case given as parameter text, read files.
 
+#include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
 #include <cstdlib>
@@ -60,16 +61,33 @@ namespace thrombosim::testing
     return rows;
   }
 
-  inline RunSummary
-  run_text(const std::string &text, const std::vector<std::string> &overrides = {})
+  /** Options of a quiet run that writes no files: @p input is a file name or, if @p is_text, the
+   * parameter text itself. */
+  inline RunOptions
+  quiet_options(const std::string              &input,
+                const bool                      is_text,
+                const std::vector<std::string> &overrides = {})
   {
     RunOptions o;
-    o.input     = text;
-    o.is_text   = true;
+    o.input     = input;
+    o.is_text   = is_text;
     o.overrides = overrides;
     o.overrides.push_back("Output/Directory=");
     o.quiet = true;
-    return run(o);
+    return o;
+  }
+
+  inline RunSummary
+  run_text(const std::string &text, const std::vector<std::string> &overrides = {})
+  {
+    return run(quiet_options(text, true, overrides));
+  }
+
+  /** The material-point driver on parameter text, writing no files. */
+  inline PointSummary
+  run_point_text(const std::string &text, const std::vector<std::string> &overrides = {})
+  {
+    return run_material_point(quiet_options(text, true, overrides));
   }
 
   inline double

@@ -30,23 +30,13 @@ namespace
   PointSummary
   point(const std::string &file, const std::vector<std::string> &overrides)
   {
-    RunOptions o;
-    o.input     = example(file);
-    o.overrides = overrides;
-    o.overrides.push_back("Output/Directory=");
-    o.quiet = true;
-    return run_material_point(o);
+    return run_material_point(quiet_options(example(file), false, overrides));
   }
 
   RunSummary
   fe(const std::string &file, const std::vector<std::string> &overrides)
   {
-    RunOptions o;
-    o.input     = example(file);
-    o.overrides = overrides;
-    o.overrides.push_back("Output/Directory=");
-    o.quiet = true;
-    return run(o);
+    return run(quiet_options(example(file), false, overrides));
   }
 
   /** The column of the microsphere direction closest to axis @p a (the rule contains e_a). */

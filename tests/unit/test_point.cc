@@ -75,17 +75,6 @@ subsection Time
 end
 )";
 
-  PointSummary
-  run_point(const std::string &text, const std::vector<std::string> &overrides = {})
-  {
-    RunOptions o;
-    o.input     = text;
-    o.is_text   = true;
-    o.overrides = overrides;
-    o.overrides.push_back("Output/Directory=");
-    o.quiet = true;
-    return run_material_point(o);
-  }
 
   const materials::SphereRule &
   rule()
@@ -159,7 +148,7 @@ TEST(MaterialPoint, FibrinLysisStripBiaxial)
           for (const std::string s :
                {"Time/Initial step=1e6", "Time/Maximum step=1e6", "Time/Growth factor=1"})
             o.push_back(s);
-        const PointSummary s  = run_point(thrombus_point, o);
+        const PointSummary s  = run_point_text(thrombus_point, o);
         const Table       &pt = s.point;
         ASSERT_GE(s.steps, coarse ? 4u : 10u);
         ASSERT_EQ(s.fibrin.rows.size(), s.steps + 1);
@@ -253,7 +242,7 @@ subsection Load curves
   set Curves = pl: 0 1, 1e6 0.5, 3e6 0.25
 end
 )";
-  const PointSummary s    = run_point(text);
+  const PointSummary s    = run_point_text(text);
   const Table       &pt   = s.point;
   // The curve's points are must-points.
   for (const double m : {1e6, 3e6})
@@ -316,7 +305,7 @@ end
           for (const std::string s :
                {"Time/Initial step=1e5", "Time/Maximum step=1e5", "Time/Growth factor=1"})
             o.push_back(s);
-        const PointSummary s   = run_point(text, o);
+        const PointSummary s   = run_point_text(text, o);
         const Table       &pt  = s.point;
         double             err = 0., err_rate = 0.;
         for (std::size_t n = 0; n < pt.rows.size(); ++n)
@@ -370,7 +359,7 @@ TEST(MaterialPoint, StressMatchesIndependentEvaluation)
   const std::vector<std::string> o{"Thrombus/Fibrin/True density=1350",
                                    "Thrombus/Collagen/True density=1350",
                                    "Thrombus/Active stress=1.6e-4"};
-  const PointSummary             s  = run_point(thrombus_point, o);
+  const PointSummary             s  = run_point_text(thrombus_point, o);
   const Table                   &pt = s.point;
 
   const materials::NeoHookean  ground(mu_g, lambda_g);
@@ -429,7 +418,7 @@ subsection Load curves
   set Curves = ramp: 0 0, 1e6 1
 end
 )";
-  const PointSummary u        = run_point(uniaxial, o);
+  const PointSummary u        = run_point_text(uniaxial, o);
   double             err_u = 0., err_sym = 0.;
   for (std::size_t n = 0; n < u.point.rows.size(); ++n)
     {
@@ -484,7 +473,7 @@ subsection Time
   set Growth factor = 1
 end
 )";
-  const PointSummary s    = run_point(text);
+  const PointSummary s    = run_point_text(text);
   const Table       &pt   = s.point;
   Tensor<2, 3>       F1;
   F1[0][0] = 1.1, F1[1][1] = 1., F1[2][2] = 0.95;
@@ -558,7 +547,7 @@ subsection Time
   set Growth factor = 1
 end
 )";
-  const PointSummary s    = run_point(text);
+  const PointSummary s    = run_point_text(text);
   const Table       &pt   = s.point;
   const double       lp2  = lp_c * lp_c;
   // The generations of each direction: (mass, IV_g) of each step.
@@ -636,7 +625,7 @@ subsection Point
 end
 )";
   const RunSummary   fe   = run_text(text);
-  const PointSummary p    = run_point(text);
+  const PointSummary p    = run_point_text(text);
   ASSERT_EQ(fe.probes.rows.size(), p.point.rows.size());
   for (std::size_t n = 0; n < p.point.rows.size(); ++n)
     EXPECT_EQ(fe.probes.rows[n][0], p.point.rows[n][0]) << n;
@@ -652,13 +641,10 @@ end
 // reactions (lambda_z grows monotonically as fibrin is lost, so IV stays between the two).
 TEST(MaterialPoint, ExampleRuns)
 {
-  RunOptions o;
-  o.input               = source_dir() + "/examples/point/strip_biaxial.prm";
-  o.overrides           = {"Output/Directory="};
-  o.quiet               = true;
-  const PointSummary s  = run_material_point(o);
-  const Table       &pt = s.point;
-  const std::size_t  n  = pt.rows.size() - 1;
+  const PointSummary s =
+    run_material_point(quiet_options(source_dir() + "/examples/point/strip_biaxial.prm", false));
+  const Table      &pt = s.point;
+  const std::size_t n  = pt.rows.size() - 1;
   EXPECT_NEAR(pt.at(n, "t_over_tau_f"), 3., 1e-6);
   std::size_t start = 0;
   while (start < n && pt.at(start, "time") != 1.)
