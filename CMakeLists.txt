@@ -83,6 +83,11 @@ add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs
 add_test(NAME sweep
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           ${CMAKE_SOURCE_DIR}/tests/scripts/test_sweep.py ${CMAKE_BINARY_DIR}/sweep-test)
+# Every .vtu/.pvtu opened with VTK's own readers (python3-vtk9, what ParaView uses).
+add_test(NAME vtu
+  COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
+          ${CMAKE_SOURCE_DIR}/tests/scripts/test_vtu.py ${CMAKE_BINARY_DIR}/vtu-test)
+set_tests_properties(vtu PROPERTIES TIMEOUT 300 PROCESSORS 2)
 add_test(NAME figures
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           sh -c "${CMAKE_SOURCE_DIR}/scripts/figures sensitivity --quick --jobs 2 --out ${CMAKE_BINARY_DIR}/figures-test && ${CMAKE_SOURCE_DIR}/scripts/check-figures ${CMAKE_BINARY_DIR}/figures-test/figures")

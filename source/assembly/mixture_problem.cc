@@ -2294,6 +2294,9 @@ namespace thrombosim
             vv.assign(nv, dealii::Vector<double>(n_comp));
             fv.get_function_values(solution_ghosted, vv);
             DataOutBase::Patch<dim, dim> patch;
+            // A default Patch has an invalid reference cell, for which write_vtu writes no
+            // cell offsets and types at all: VTK's reader then loads nothing.
+            patch.reference_cell = cell->reference_cell();
             for (const unsigned int v : cell->vertex_indices())
               patch.vertices[v] = cell->vertex(v);
             patch.n_subdivisions = 1;
