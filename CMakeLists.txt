@@ -21,14 +21,25 @@ add_library(thrombosim_lib
   source/base/load_curve.cc
   source/base/text.cc
   source/base/time_stepper.cc
-  source/io/output_files.cc
-  source/io/parameters.cc
-  source/io/tables.cc
-  source/assembly/mixture_problem.cc
-  source/problems/analytic.cc
-  source/problems/material_point.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
+  source/physics/mixture_material.cc
+  source/assembly/discretisation.cc
+  source/assembly/boundary_conditions.cc
+  source/assembly/mixture_assembler.cc
+  source/solvers/linear_solver.cc
+  source/solvers/newton.cc
+  source/io/material_parameters.cc
+  source/io/output_files.cc
+  source/io/parameters.cc
+  source/io/parameter_reference.cc
+  source/io/reports.cc
+  source/io/tables.cc
+  source/io/vtu_output.cc
+  source/problems/analytic.cc
+  source/problems/meshes.cc
+  source/problems/mixture_problem.cc
+  source/problems/material_point.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(thrombosim_lib)

@@ -2,6 +2,7 @@
 #include <thrombosim/base/text.h>
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace thrombosim
@@ -95,5 +96,13 @@ namespace thrombosim
         out.push_back(v);
       }
     return out;
+  }
+
+  std::string
+  scientific(const double v, const int precision)
+  {
+    std::ostringstream s;
+    s << std::setprecision(precision) << std::scientific << v;
+    return s.str();
   }
 } // namespace thrombosim

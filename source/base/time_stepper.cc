@@ -1,7 +1,5 @@
 #include <thrombosim/base/exceptions.h>
-#include <thrombosim/base/load_curve.h>
 #include <thrombosim/base/time_stepper.h>
-#include <thrombosim/io/parameters.h>
 
 #include <algorithm>
 #include <cmath>
@@ -95,26 +93,5 @@ namespace thrombosim
       return false;
     dt = std::max(taken * s.cutback, s.min_step);
     return true;
-  }
-
-  TimeStepper::Settings
-  run_time_settings(const Parameters &p, const LoadCurveRegistry &curves)
-  {
-    TimeStepper::Settings ts;
-    ts.start_time           = 0.;
-    ts.end_time             = p.time.end_time;
-    ts.initial_step         = p.time.initial_step;
-    ts.min_step             = p.time.min_step;
-    ts.max_step             = p.time.max_step;
-    ts.growth               = p.time.growth;
-    ts.cutback              = p.time.cutback;
-    ts.easy_iterations      = p.time.easy_iterations;
-    ts.must_points          = p.time.must_points;
-    ts.reset_at_must_points = p.time.reset_at_must_points;
-    for (const double b : curves.all_breakpoints())
-      ts.must_points.push_back(b);
-    if (p.thrombus.fibres && p.thrombus.reactions_start > 0.)
-      ts.must_points.push_back(p.thrombus.reactions_start);
-    return ts;
   }
 } // namespace thrombosim

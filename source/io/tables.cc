@@ -7,8 +7,10 @@
 #include <thrombosim/materials/microsphere.h>
 #include <thrombosim/thrombosim.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace thrombosim
 {
@@ -44,5 +46,14 @@ namespace thrombosim
         s << '\n';
       }
     return table_csv(table, s.str());
+  }
+
+  std::size_t
+  Table::column(const std::string &name) const
+  {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end())
+      throw std::out_of_range("no column '" + name + "'");
+    return it - columns.begin();
   }
 } // namespace thrombosim

@@ -2,7 +2,8 @@
  * @file
  * The material-point driver (see material_point.h): one drained point of the thrombus under a
  * prescribed F(t), or a diagonal F with some stretches found from prescribed Cauchy normal
- * stresses, with the reactive fibre matrix of materials/kinetics.h.
+ * stresses, with the run's material (physics/mixture_material.h), the one the finite-element
+ * problem evaluates.
  *
  * Per time step t_n -> t_{n+1} (the steps of the finite-element run, TimeStepper with the
  * load-curve breakpoints as must-points), with every evaluation of the step taken from the
@@ -32,13 +33,15 @@
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
 #include <thrombosim/base/time_stepper.h>
+#include <thrombosim/io/material_parameters.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/fibre_family.h>
-#include <thrombosim/materials/kinetics.h>
 #include <thrombosim/materials/microsphere.h>
 #include <thrombosim/materials/neo_hookean.h>
-#include <thrombosim/materials/thrombus.h>
+#include <thrombosim/materials/rate_laws.h>
+#include <thrombosim/materials/reactive_fibres.h>
+#include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/problems/material_point.h>
 
 #include <algorithm>
@@ -131,8 +134,8 @@ namespace thrombosim
     }
 
     /**
-     * The driver. Owns the parameters, the load curves, the material (ground substance and,
-     * with Thrombus/Fibres, the reactive fibre matrix) and the one point state.
+     * The driver. Owns the parameters, the load curves, the material (the same composition
+     * as the finite-element problem's) and the one point state.
      */
     class MaterialPointDriver final
     {
@@ -143,20 +146,21 @@ namespace thrombosim
       run(const std::string &parameter_text);
 
     private:
-      const Parameters                          par;
-      const std::string                         where; // the input's name, for messages
-      const bool                                quiet;
-      LoadCurveRegistry                         curves;
-      mat::NeoHookean                           ground;
-      mat::ReactiveFibreParameters              fibre_parameters;
-      std::unique_ptr<mat::ReactiveFibreMatrix> matrix;
-      mat::ReactiveFibrePointState              state;
-      double                                    c_pl_base = 0., c_fb_base = 0.;
-      double                                    tau_f = 0., tau_c = 0.;
-      bool                                      full_F = false;
-      Tensor<2, 3>                              F_given;
-      std::vector<unsigned int>                 stress_axes;
-      std::array<bool, 3>                       stress_controlled{{false, false, false}};
+      const Parameters               par;
+      const std::string              where; // the input's name, for messages
+      const bool                     quiet;
+      LoadCurveRegistry              curves;
+      const physics::MixtureMaterial material;
+      mat::ReactiveFibreParameters   fibre_parameters;
+      /** The reactive fibres of the material, or null. */
+      const mat::ReactiveFibreMatrix *matrix = nullptr;
+      mat::ReactiveFibrePointState    state;
+      double                          c_pl_base = 0., c_fb_base = 0.;
+      double                          tau_f = 0., tau_c = 0.;
+      bool                            full_F = false;
+      Tensor<2, 3>                    F_given;
+      std::vector<unsigned int>       stress_axes;
+      std::array<bool, 3>             stress_controlled{{false, false, false}};
       /** The current stretches (diagonal F); the stress-controlled ones are the guess. */
       std::array<double, 3> lambda{{1., 1., 1.}};
       PointSummary          summary;
@@ -193,7 +197,7 @@ namespace thrombosim
       : par(par_in)
       , where(where_in)
       , quiet(quiet_in)
-      , ground(par_in.material.mu, par_in.material.lambda)
+      , material(material_settings(par_in))
     {
       const auto input_error = [&](const std::string &what) {
         return InputError(where + ": " + what);
@@ -276,18 +280,16 @@ namespace thrombosim
       c_fb_base =
         base_concentration(par.thrombus.fibroblast_solute, par.thrombus.fibroblast_concentration);
 
-      fibre_parameters                       = mat::reactive_fibre_parameters(par);
+      fibre_parameters                       = reactive_fibre_parameters(par);
       const mat::ReactiveFibreParameters &fp = fibre_parameters;
       if (c_pl_base > 0. && fp.fibrin_kinetics.k0 > 0.)
         tau_f = mat::fibrin_time_scale(fp.fibrin_kinetics, c_pl_base);
       if (c_fb_base > 0. && fp.collagen_kinetics.k0 > 0.)
         tau_c =
           mat::collagen_time_scale(fp.collagen_kinetics, fp.collagen.rho0, fp.phi_s0, c_fb_base);
-      if (par.thrombus.fibres)
-        {
-          matrix = std::make_unique<mat::ReactiveFibreMatrix>(fp);
-          matrix->initialize(state);
-        }
+      matrix = material.fibres();
+      if (matrix)
+        matrix->initialize(state);
     }
 
 
@@ -327,19 +329,16 @@ namespace thrombosim
         throw PhysicsError("Inadmissible state: J = " + format_number(p.J) + " <= phi_s = " +
                            format_number(par.material.phi_s0) + " (the pores would close).");
       p.C = dealii::symmetrize(dealii::transpose(F) * F);
-      ground.add(p.C, p.r);
-      mat::add_active_stress(p.C, l.T_a, p.r);
-      if (matrix)
-        matrix->evaluate(p.C,
-                         l.c_pl,
-                         l.c_fb,
-                         l.dt_react,
-                         state.old,
-                         p.r,
-                         p.reaction,
-                         store_trial ? &state.trial : nullptr);
-      else
-        p.reaction.phi_s = par.material.phi_s0;
+      material.solid_response(p.C,
+                              l.c_pl,
+                              l.c_fb,
+                              l.dt_react,
+                              l.T_a,
+                              matrix ? &state : nullptr,
+                              nullptr,
+                              store_trial,
+                              p.r,
+                              p.reaction);
       p.sigma = (1. / p.J) * F * Tensor<2, 3>(p.r.S) * dealii::transpose(F);
       for (unsigned int i = 0; i < 3; ++i)
         for (unsigned int j = 0; j < 3; ++j)
@@ -546,8 +545,7 @@ namespace thrombosim
 
       // Instantaneous rates at the end-of-step state (MODEL.md section 4), with the rate
       // laws' max(c, 0); zero while the reactions are off.
-      const bool          on   = t > par.thrombus.reactions_start;
-      const double        c_pl = std::max(l.c_pl, 0.), c_fb = std::max(l.c_fb, 0.);
+      const bool          on = t > par.thrombus.reactions_start;
       std::vector<double> fibrin{t}, collagen{t}, fibrin_rate{t}, collagen_rate{t};
       for (unsigned int b = 0; b < n_dir; ++b)
         {
@@ -559,11 +557,9 @@ namespace thrombosim
           double df = 0., dc = 0.;
           if (matrix && on)
             {
-              df = -prm.fibrin_kinetics.k0 * mat::internal::ipow(IV, prm.fibrin_kinetics.gamma) *
-                   c_pl * rf;
-              dc = (p.J - phi_s) * prm.collagen_kinetics.M * prm.collagen_kinetics.k0 *
-                   mat::internal::ipow(IV, prm.collagen_kinetics.gamma) * c_fb *
-                   (1. - rc / prm.collagen.rho0);
+              df = mat::fibrin_rate(prm.fibrin_kinetics, IV, l.c_pl, rf);
+              dc = mat::collagen_rate(
+                prm.collagen_kinetics, prm.collagen.rho0, p.J - phi_s, IV, l.c_fb, rc);
             }
           fibrin_rate.push_back(df);
           collagen_rate.push_back(dc);

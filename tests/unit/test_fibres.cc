@@ -7,10 +7,11 @@
 #include <deal.II/differentiation/ad.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/materials/active_stress.h>
 #include <thrombosim/materials/fibre_family.h>
-#include <thrombosim/materials/kinetics.h>
 #include <thrombosim/materials/microsphere.h>
 #include <thrombosim/materials/neo_hookean.h>
+#include <thrombosim/materials/reactive_fibres.h>
 
 #include <gtest/gtest.h>
 

@@ -25,4 +25,8 @@ namespace thrombosim
   /** Whitespace-separated words. */
   std::vector<std::string>
   words(const std::string &s);
+
+  /** @p v in scientific notation with @p precision digits after the point (logs, messages). */
+  std::string
+  scientific(const double v, const int precision = 3);
 } // namespace thrombosim

@@ -11,9 +11,6 @@
 
 namespace thrombosim
 {
-  struct Parameters;
-  class LoadCurveRegistry;
-
   class TimeStepper
   {
   public:
@@ -72,12 +69,4 @@ namespace thrombosim
     double
     next_must_point() const;
   };
-
-  /**
-   * The steps of a run: the Time section of @p p, with every breakpoint of @p curves and, with
-   * fibres, the start of the reactions as must-points. The finite-element problem and the
-   * material-point driver both step with these, so that they take the same steps.
-   */
-  TimeStepper::Settings
-  run_time_settings(const Parameters &p, const LoadCurveRegistry &curves);
 } // namespace thrombosim

@@ -2,68 +2,69 @@
 
 /**
  * @file
- * Strain-dependent permeability, the paper's eq. 16 (MODEL.md section 5):
+ * Strain-dependent transport tensors, the paper's eqs. 16 and 17 (MODEL.md section 5):
  *
- *   k = p0 I + p1 J^-2 b                 (as printed; "J^-2 b")
- *   k = p0 I + p1 J^-2/3 b               (isochoric alternative)
+ *   k = p0 I + p1 J^-2 b        (as printed; law "J^-2 b")
+ *   k = p0 I + p1 J^-2/3 b      (isochoric alternative)
  *
- * Pulled back, K = J F^-1 k F^-T = p0 J C^-1 + p1 J^m I with m = -1 (printed) or m = 1/3
- * (isochoric). Its directional derivative, needed by the consistent Jacobian, follows from
- * dJ = J tr(L), dC^-1 = -C^-1 dC C^-1 with L = dF F^-1 and dC = 2 sym(F^T dF).
- * The same form serves the solute diffusivities d = d0 I + d1 J^-2 b (eq. 17).
+ * and the same form for the solute diffusivities d = d0 I + d1 J^-2 b. Written as
+ * c0 I + c1 J^(m-1) b with m = -1 (printed) or 1/3 (isochoric), so that the referential
+ * tensor is J F^-1 k F^-T = c0 J C^-1 + c1 J^m I. The one place this law is written: the
+ * mixture point applies it (and Sacado differentiates it), the outputs report its zz entry.
  */
-
-#include <deal.II/base/symmetric_tensor.h>
-#include <deal.II/base/tensor.h>
 
 #include <cmath>
 
 namespace thrombosim::materials
 {
-  using dealii::SymmetricTensor;
-  using dealii::Tensor;
+  /** Which form of eqs. 16-17: as printed or isochoric. Chosen once, from the parameters. */
+  enum class TransportLaw
+  {
+    printed,
+    isochoric
+  };
 
   class StrainDependentTensor final
   {
   public:
-    StrainDependentTensor(const double c0, const double c1, const bool isochoric)
+    StrainDependentTensor() = default;
+
+    StrainDependentTensor(const double c0, const double c1, const TransportLaw law)
       : c0(c0)
       , c1(c1)
-      , m(isochoric ? 1. / 3. : -1.)
+      , m(law == TransportLaw::isochoric ? 1. / 3. : -1.)
     {}
 
-    /** Referential K at J and C^-1. */
-    SymmetricTensor<2, 3>
-    referential(const double J, const SymmetricTensor<2, 3> &C_inv) const
-    {
-      return (c0 * J) * C_inv + (c1 * std::pow(J, m)) * dealii::unit_symmetric_tensor<3>();
-    }
-
-    /** Spatial k at J and b. */
-    SymmetricTensor<2, 3>
-    spatial(const double J, const SymmetricTensor<2, 3> &b) const
-    {
-      return c0 * dealii::unit_symmetric_tensor<3>() + (c1 * std::pow(J, m - 1.)) * b;
-    }
-
     /**
-     * dK[dF] g, given tr(L) = J^-1 dJ, dC and the vectors g and C^-1 g.
+     * (c0 I + c1 J^(m-1) b) v, for any number type (plain 3x3 and 3-arrays, so that every
+     * Sacado Fad type works).
      */
-    Tensor<1, 3>
-    derivative_times(const double                 J,
-                     const SymmetricTensor<2, 3> &C_inv,
-                     const double                 tr_L,
-                     const SymmetricTensor<2, 3> &dC,
-                     const Tensor<1, 3>          &g,
-                     const Tensor<1, 3>          &C_inv_g) const
+    template <typename Number, typename Matrix, typename Vec>
+    Vec
+    apply(const Number &J, const Matrix &b, const Vec &v) const
     {
-      const double a = c0 * J;
-      const double b = c1 * std::pow(J, m);
-      return (a * tr_L) * C_inv_g - a * (C_inv * (dC * C_inv_g)) + (m * b * tr_L) * g;
+      using std::pow;
+      Vec r;
+      for (unsigned int a = 0; a < 3; ++a)
+        r[a] = c0 * v[a];
+      if (c1 != 0.)
+        {
+          const Number f = c1 * pow(J, m - 1.);
+          for (unsigned int a = 0; a < 3; ++a)
+            r[a] += f * (b[a][0] * v[0] + b[a][1] * v[1] + b[a][2] * v[2]);
+        }
+      return r;
     }
 
-    double c0;
-    double c1;
-    double m;
+    /** The spatial component zz of the tensor, given J and b_zz. */
+    double
+    component(const double J, const double b_zz) const
+    {
+      return c0 + c1 * std::pow(J, m - 1.) * b_zz;
+    }
+
+    double c0 = 0.;
+    double c1 = 0.;
+    double m  = -1.;
   };
 } // namespace thrombosim::materials

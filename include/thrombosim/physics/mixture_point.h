@@ -10,9 +10,10 @@
  *   p   = p-tilde + R theta Phi sum_i c_i
  *   w   = -k (grad p-tilde + R theta sum_i (d_i / d_free_i) grad c_i)          (spatial)
  *   j_i = d_i (-phi_w grad c_i + (c_i / d_free_i) w),   phi_w = 1 - phi_r^s / J
- *   k   = p0 I + p1 J^(m-1) b,   d_i = d0_i I + d1_i J^(m_i-1) b,   m = -1 (eq. 16/17) or 1/3
+ *   k   = p0 I + p1 J^(m-1) b,   d_i = d0_i I + d1_i J^(m_i-1) b   (materials/permeability.h)
  *
- * with grad = F^-T Grad, and the referential fluxes W = J F^-1 w, J_i = J F^-1 j_i. Outputs:
+ * with grad = F^-T Grad, and the referential fluxes W = J F^-1 w, J_i = J F^-1 j_i. Outputs
+ * (their offsets, and those of the inputs, in physics/point_layout.h):
  *
  *   P_fluid = -p J F^-T                  (the fluid part of the first Piola stress)
  *   s_w     = J - phi_r^s                (fluid volume per reference volume)
@@ -25,6 +26,9 @@
  * of all u-p-c couplings), and the tests compare those with finite differences.
  */
 
+#include <thrombosim/materials/permeability.h>
+#include <thrombosim/physics/point_layout.h>
+
 #include <array>
 #include <cmath>
 #include <vector>
@@ -34,40 +38,27 @@ namespace thrombosim::physics
   /** Transport properties of one solute. */
   struct SoluteTransport
   {
-    double d0     = 0.;  ///< mm^2/s
-    double d1     = 0.;  ///< mm^2/s
-    double m      = -1.; ///< exponent of J in the pull-back: -1 printed, 1/3 isochoric
-    double d_free = 0.;  ///< free diffusivity, mm^2/s (> 0)
+    /** d = d0 I + d1 J^(m-1) b, mm^2/s (eq. 17). */
+    materials::StrainDependentTensor diffusivity;
+    /** Free diffusivity, mm^2/s (> 0). */
+    double d_free = 0.;
   };
 
   struct MixtureTransport
   {
-    double                       p0 = 0., p1 = 0., m = -1.;
-    double                       R_theta     = 8.314e-6 * 310.; ///< R theta, N mm/nmol
-    double                       R_theta_Phi = 8.314e-6 * 310.; ///< R theta Phi
-    std::vector<SoluteTransport> solutes;
+    /** k = p0 I + p1 J^(m-1) b, mm^4/(N s) (eq. 16). */
+    materials::StrainDependentTensor permeability;
+    double                           R_theta     = 8.314e-6 * 310.; ///< R theta, N mm/nmol
+    double                           R_theta_Phi = 8.314e-6 * 310.; ///< R theta Phi
+    std::vector<SoluteTransport>     solutes;
   };
 
-  /** Input layout: F (9), p (1), Grad p (3), c (N), Grad c (3N). */
-  inline unsigned int
-  n_point_inputs(const unsigned int n_solutes)
-  {
-    return 13 + 4 * n_solutes;
-  }
-
-  /** Output layout: P_fluid (9), s_w (1), W (3), s_i (N), J_i (3N). */
-  inline unsigned int
-  n_point_outputs(const unsigned int n_solutes)
-  {
-    return 13 + 4 * n_solutes;
-  }
-
   /**
-   * Evaluates the outputs (layout above) at inputs @p x (layout above) and the referential
+   * Evaluates the outputs at inputs @p x (layouts: PointLayout) and the referential
    * solid volume fraction @p phi_s (a number of the same type when the reactions make it depend
-   * on the state, so that its sensitivity can be chained in). @p out must have n_point_outputs
-   * entries. Written with plain arrays so that any Sacado Fad type works (deal.II's tensors know
-   * only some of them).
+   * on the state, so that its sensitivity can be chained in). @p out must have
+   * PointLayout::n_outputs() entries. Written with plain arrays so that any Sacado Fad type works
+   * (deal.II's tensors know only some of them).
    */
   template <typename Number, typename PhiNumber = double>
   void
@@ -77,14 +68,15 @@ namespace thrombosim::physics
                          std::vector<Number>       &out)
   {
     using std::pow;
-    using M3             = std::array<std::array<Number, 3>, 3>;
-    using V3             = std::array<Number, 3>;
-    const unsigned int N = t.solutes.size();
+    using M3 = std::array<std::array<Number, 3>, 3>;
+    using V3 = std::array<Number, 3>;
+    const PointLayout  L(t.solutes.size());
+    const unsigned int N = L.n_solutes;
 
     M3 F;
     for (unsigned int a = 0; a < 3; ++a)
       for (unsigned int b = 0; b < 3; ++b)
-        F[a][b] = x[3 * a + b];
+        F[a][b] = x[L.F + 3 * a + b];
     const Number J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
                      F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
                      F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
@@ -112,19 +104,6 @@ namespace thrombosim::physics
         g[a] = F_inv[0][a] * x[offset] + F_inv[1][a] * x[offset + 1] + F_inv[2][a] * x[offset + 2];
       return g;
     };
-    // (c0 I + c1 J^(m-1) b) v
-    auto apply = [&](const double c0, const double c1, const double m, const V3 &v) {
-      V3 r;
-      for (unsigned int a = 0; a < 3; ++a)
-        r[a] = c0 * v[a];
-      if (c1 != 0.)
-        {
-          const Number f = c1 * pow(J, m - 1.);
-          for (unsigned int a = 0; a < 3; ++a)
-            r[a] += f * (b[a][0] * v[0] + b[a][1] * v[1] + b[a][2] * v[2]);
-        }
-      return r;
-    };
     // J F^-1 v
     auto pull_back = [&](const V3 &v) {
       V3 r;
@@ -133,46 +112,46 @@ namespace thrombosim::physics
       return r;
     };
 
-    Number p_total = x[9];
+    Number p_total = x[L.p];
     for (unsigned int i = 0; i < N; ++i)
-      p_total += t.R_theta_Phi * x[13 + i];
+      p_total += t.R_theta_Phi * x[L.c(i)];
 
     std::vector<V3> grad_c(N);
-    V3              drive = spatial(10);
+    V3              drive = spatial(L.grad_p);
     for (unsigned int i = 0; i < N; ++i)
       {
         const SoluteTransport &s = t.solutes[i];
-        grad_c[i]                = spatial(13 + N + 3 * i);
+        grad_c[i]                = spatial(L.grad_c(i));
         if (t.R_theta != 0.)
           {
-            const V3 dg = apply(s.d0, s.d1, s.m, grad_c[i]);
+            const V3 dg = s.diffusivity.apply(J, b, grad_c[i]);
             for (unsigned int a = 0; a < 3; ++a)
               drive[a] += (t.R_theta / s.d_free) * dg[a];
           }
       }
-    V3 w = apply(t.p0, t.p1, t.m, drive);
+    V3 w = t.permeability.apply(J, b, drive);
     for (unsigned int a = 0; a < 3; ++a)
       w[a] = -w[a];
 
     // P_fluid = -p J F^-T
     for (unsigned int a = 0; a < 3; ++a)
       for (unsigned int B = 0; B < 3; ++B)
-        out[3 * a + B] = -p_total * J * F_inv[B][a];
-    out[9]     = J - phi_s;
-    const V3 W = pull_back(w);
+        out[L.P_fluid + 3 * a + B] = -p_total * J * F_inv[B][a];
+    out[L.fluid_storage] = J - phi_s;
+    const V3 W           = pull_back(w);
     for (unsigned int a = 0; a < 3; ++a)
-      out[10 + a] = W[a];
+      out[L.W + a] = W[a];
     for (unsigned int i = 0; i < N; ++i)
       {
         const SoluteTransport &s = t.solutes[i];
-        const Number           c = x[13 + i];
-        out[13 + i]              = (J - phi_s) * c;
+        const Number           c = x[L.c(i)];
+        out[L.solute_storage(i)] = (J - phi_s) * c;
         V3 v;
         for (unsigned int a = 0; a < 3; ++a)
           v[a] = -phi_w * grad_c[i][a] + (c / s.d_free) * w[a];
-        const V3 Jr = pull_back(apply(s.d0, s.d1, s.m, v));
+        const V3 Jr = pull_back(s.diffusivity.apply(J, b, v));
         for (unsigned int a = 0; a < 3; ++a)
-          out[13 + N + 3 * i + a] = Jr[a];
+          out[L.solute_flux(i) + a] = Jr[a];
       }
   }
 } // namespace thrombosim::physics

@@ -2,9 +2,8 @@
 
 /**
  * @file
- * Mechanically sensitive fibre kinetics at a quadrature point (MODEL.md section 4, the paper's
- * eqs. 3 and 14) and the reactive fibre matrix that couples them to the fibre stresses of
- * fibre_family.h.
+ * The reactive fibre matrix of the thrombus: the rate laws of rate_laws.h coupled to the fibre
+ * stresses of fibre_family.h at a quadrature point (MODEL.md sections 3, 4).
  *
  * Per microsphere direction beta, with IV = C : N(x)N, integer gamma >= 0:
  *
@@ -38,6 +37,7 @@
 #include <thrombosim/materials/fibre_family.h>
 #include <thrombosim/materials/microsphere.h>
 #include <thrombosim/materials/neo_hookean.h>
+#include <thrombosim/materials/rate_laws.h>
 
 #include <algorithm>
 #include <array>
@@ -47,126 +47,6 @@
 
 namespace thrombosim::materials
 {
-  /** Fibrin degradation (MODEL.md section 4, Table 1). */
-  struct FibrinKinetics
-  {
-    /** k0^f (1/s per nmol/mm^3). */
-    double k0 = 2.0e-4;
-    /** Mechanosensitivity exponent gamma^f >= 0. */
-    unsigned int gamma = 1;
-  };
-
-  /** Collagen deposition (MODEL.md section 4, Table 1). */
-  struct CollagenKinetics
-  {
-    /** k0^c (1/s per nmol/mm^3). */
-    double k0 = 5.0;
-    /** Mechanosensitivity exponent gamma^c >= 0. */
-    unsigned int gamma = 1;
-    /** Molar mass M^c (kDa = ug/nmol). */
-    double M = 285.;
-  };
-
-  /** tau^f = 1 / (k0^f c^pl), the paper's normalised time of degradation (s). */
-  inline double
-  fibrin_time_scale(const FibrinKinetics &k, const double c_pl)
-  {
-    return 1. / (k.k0 * c_pl);
-  }
-
-  /** tau^c = rho0^c / ((1 - phi_s0) M^c k0^c c^fb), at the reference state (s). */
-  inline double
-  collagen_time_scale(const CollagenKinetics &k,
-                      const double            rho0,
-                      const double            phi_s0,
-                      const double            c_fb)
-  {
-    return rho0 / ((1. - phi_s0) * k.M * k.k0 * c_fb);
-  }
-
-  /** One step of fibrin degradation in one direction: rho_{n+1} = factor rho_n. */
-  template <typename Number>
-  struct FibrinStep
-  {
-    Number factor        = Number(1.);
-    Number dfactor_dIV   = Number(0.);
-    Number dfactor_dc_pl = Number(0.);
-  };
-
-  /** factor = exp(-k0 IV^gamma max(c_pl, 0) dt) and its partial derivatives. */
-  template <typename Number>
-  FibrinStep<Number>
-  fibrin_degradation_step(const FibrinKinetics &k,
-                          const Number         &IV,
-                          const Number         &c_pl,
-                          const double          dt)
-  {
-    const bool   active = internal::scalar_value(c_pl) > 0.;
-    const Number c      = active ? c_pl : Number(0.);
-    const Number IVg    = internal::ipow(IV, k.gamma);
-    const Number dIVg =
-      (k.gamma == 0) ? Number(0.) : Number(double(k.gamma) * internal::ipow(IV, k.gamma - 1));
-
-    FibrinStep<Number> s;
-    s.factor        = std::exp(-k.k0 * dt * IVg * c);
-    s.dfactor_dIV   = -k.k0 * dt * s.factor * dIVg * c;
-    s.dfactor_dc_pl = active ? Number(-k.k0 * dt * s.factor * IVg) : Number(0.);
-    return s;
-  }
-
-  /** One step of collagen deposition in one direction, with partial derivatives. */
-  template <typename Number>
-  struct CollagenStep
-  {
-    /** rho_{n+1} (ug/mm^3). */
-    Number rho = Number(0.);
-    /** rho_{n+1} - rho_n, computed without cancellation. */
-    Number deposited   = Number(0.);
-    Number drho_dIV    = Number(0.);
-    Number drho_dJ     = Number(0.);
-    Number drho_dphi_s = Number(0.);
-    Number drho_dc_fb  = Number(0.);
-  };
-
-  /**
-   * rho_{n+1} = rho0 - (rho0 - rho_n) exp(-a dt), a = (J - phi_s) M k0 IV^gamma max(c_fb, 0)
-   * / rho0, and its partial derivatives at fixed rho_n. @p rho0 is the family's rho_0^c.
-   */
-  template <typename Number>
-  CollagenStep<Number>
-  collagen_deposition_step(const CollagenKinetics &k,
-                           const double            rho0,
-                           const double            rho_n,
-                           const Number           &IV,
-                           const Number           &J,
-                           const Number           &phi_s,
-                           const Number           &c_fb,
-                           const double            dt)
-  {
-    const bool   active = internal::scalar_value(c_fb) > 0.;
-    const Number c      = active ? c_fb : Number(0.);
-    const double B      = k.M * k.k0 / rho0;
-    const Number IVg    = internal::ipow(IV, k.gamma);
-    const Number dIVg =
-      (k.gamma == 0) ? Number(0.) : Number(double(k.gamma) * internal::ipow(IV, k.gamma - 1));
-    const Number pore = J - phi_s;
-    const Number x    = (B * dt) * pore * IVg * c; // a dt
-    const double gap  = rho0 - rho_n;
-    // dt drho/da = gap dt exp(-a dt)
-    const Number drho_da = (gap * dt) * std::exp(-x);
-
-    CollagenStep<Number> s;
-    s.deposited   = gap * x * internal::exprel(Number(-x)); // gap (1 - e^-x)
-    s.rho         = rho_n + s.deposited;
-    s.drho_dIV    = drho_da * B * pore * dIVg * c;
-    s.drho_dJ     = drho_da * B * IVg * c;
-    s.drho_dphi_s = -s.drho_dJ;
-    s.drho_dc_fb  = active ? Number(drho_da * B * pore * IVg) : Number(0.);
-    return s;
-  }
-
-
-
   /** Parameters of the reactive fibre matrix of the thrombus (MODEL.md sections 3, 4, 6). */
   struct ReactiveFibreParameters
   {

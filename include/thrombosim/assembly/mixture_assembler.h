@@ -1,0 +1,243 @@
+#pragma once
+
+/**
+ * @file
+ * The residual and the exact Jacobian of the mixture problem (MODEL.md section 2), cell by
+ * cell and face by face, in Total Lagrangian form with backward Euler:
+ *
+ *   R_u = int P : Grad du dV + int p_n J F^-T N . du dA,           P = F S + P_fluid,
+ *   R_f = int df [s_f - s_f,n] - dt Grad df . W_f dV + dt int df q_f dA,
+ *
+ * for the fluid (s = J - phi_s, W the referential Darcy flux) and each solute
+ * (s = (J - phi_s) c, W its referential flux). The point terms come from the run's
+ * MixtureMaterial with their exact derivatives. Also the one loop over the quadrature points
+ * of the converged state (for_each_point) behind the history commit, the amounts and the
+ * output, and the quadrature-point history itself.
+ */
+
+#include <deal.II/base/quadrature_point_data.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/hp/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/lac/vector.h>
+
+#include <thrombosim/assembly/boundary_conditions.h>
+#include <thrombosim/assembly/discretisation.h>
+#include <thrombosim/materials/fibre_family.h>
+#include <thrombosim/physics/mixture_material.h>
+#include <thrombosim/physics/point_state.h>
+
+#include <memory>
+#include <vector>
+
+namespace thrombosim
+{
+  /** What the residual of one step depends on besides the state. */
+  struct StepData
+  {
+    double    time        = 0.;
+    double    dt          = 1.;
+    double    reaction_dt = 0.; // the part of the step with reactions on
+    double    T_a         = 0.; // the active tension at time
+    FaceLoads loads;
+  };
+
+  template <int dim>
+  class MixtureAssembler
+  {
+  public:
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+
+    MixtureAssembler(const Discretisation<dim>      &disc,
+                     const physics::MixtureMaterial &material,
+                     const BoundaryConditions<dim>  &bcs);
+
+    /** Every locally owned cell's point histories, at the state of t = 0. */
+    void
+    setup_history(const std::vector<double> &initial_concentrations);
+
+    /**
+     * residual = -R(state) (and jacobian = dR/dstate), distributed with the current
+     * constraints if @p apply_constraints, else the plain sums (boundary reports).
+     * Throws PhysicsError on every rank if any point is inadmissible.
+     */
+    void
+    assemble(const bool                              with_matrix,
+             const Vector                           &state,
+             Vector                                 &residual,
+             const bool                              apply_constraints,
+             const StepData                         &step,
+             dealii::TrilinosWrappers::SparseMatrix *jacobian);
+
+    /**
+     * Evaluates the converged state @p ghosted at every quadrature point of the locally owned
+     * cells that @p select accepts and calls point(cell, fv, q, values, e, history) there,
+     * then cell_done(cell) after each cell. The fibres react over @p react_dt (0: the stored
+     * history as it is) and, if @p write_trial, leave their end-of-step values in the trial
+     * block.
+     */
+    template <typename Select, typename Point, typename CellDone>
+    void
+    for_each_point(const Vector   &ghosted,
+                   const Select   &select,
+                   const Point    &point,
+                   const CellDone &cell_done,
+                   const double    react_dt,
+                   const double    T_a,
+                   const bool      write_trial);
+
+    /** Commits every point's history to the converged state; returns the fibre memory. */
+    materials::HistoryMemory
+    commit_history(const Vector &ghosted,
+                   const double  react_dt,
+                   const double  T_a,
+                   double       &n_points);
+
+    /**
+     * Everything at one point from the FE values of the fields there (dim-vectors, embedded
+     * into 3D with the hoop terms at radius R).
+     */
+    void
+    evaluate_point(const dealii::Vector<double>              &values,
+                   const std::vector<dealii::Tensor<1, dim>> &gradients,
+                   const double                               R,
+                   physics::PointHistory                     *h,
+                   const double                               react_dt,
+                   const double                               T_a,
+                   const bool                                 write_trial,
+                   const bool                                 derivatives,
+                   physics::PointEvaluation                  &e,
+                   const bool                                 solid) const;
+
+    const physics::PointHistory &
+    point_history(const typename dealii::Triangulation<dim>::cell_iterator &cell,
+                  const unsigned int                                        q) const
+    {
+      return *history.get_data(cell)[q];
+    }
+
+  private:
+    const Discretisation<dim>      &disc;
+    const physics::MixtureMaterial &material;
+    const BoundaryConditions<dim>  &bcs;
+    dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
+                            physics::PointHistory>
+      history;
+
+    /** FE values on cells and faces, built on first use and kept for the run. */
+    std::unique_ptr<dealii::hp::FEValues<dim>>     cached_cell_values;
+    std::unique_ptr<dealii::hp::FEFaceValues<dim>> cached_face_values;
+    /** Point values and gradients of the fields, reused from cell to cell. */
+    std::vector<dealii::Vector<double>>              scratch_values;
+    std::vector<std::vector<dealii::Tensor<1, dim>>> scratch_gradients;
+    /** Per-cell work arrays of assemble_cell and assemble_faces (no allocation per cell). */
+    struct Scratch
+    {
+      std::vector<unsigned int>                        comp;  // component of each dof
+      std::vector<double>                              N_val; // shape values at a point
+      std::vector<dealii::Tensor<1, 3>>                gradN; // 3D-embedded shape gradients
+      std::vector<double>                              Dj;    // d out / d dof_j
+      physics::PointEvaluation                         e;
+      std::vector<dealii::Vector<double>>              face_values;
+      std::vector<std::vector<dealii::Tensor<1, dim>>> face_gradients;
+    } scratch;
+
+    dealii::hp::FEValues<dim> &
+    cell_values();
+    dealii::hp::FEFaceValues<dim> &
+    face_values();
+
+    /** One cell's residual and matrix (the matrix only @p with_matrix). */
+    void
+    assemble_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                  const Vector                                                 &state_ghosted,
+                  const bool                                                    with_matrix,
+                  const StepData                                               &step,
+                  dealii::FullMatrix<double>                                   &cell_matrix,
+                  dealii::Vector<double>                                       &cell_rhs);
+
+    /**
+     * The matrix terms of one quadrature point (point data in scratch): the linearised first
+     * Piola stress against the u test functions, the storage and flux derivatives against
+     * the fluid and solute ones.
+     */
+    void
+    add_point_matrix(const unsigned int          n,
+                     const unsigned int          nx,
+                     const unsigned int          no,
+                     const double                R,
+                     const double                w,
+                     const double                dt,
+                     dealii::FullMatrix<double> &cell_matrix);
+
+    /** One cell's boundary terms: follower pressure, prescribed fluid and solute fluxes. */
+    void
+    assemble_faces(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                   const Vector                                                 &state_ghosted,
+                   const bool                                                    with_matrix,
+                   const StepData                                               &step,
+                   dealii::FullMatrix<double>                                   &cell_matrix,
+                   dealii::Vector<double>                                       &cell_rhs);
+  };
+
+  /** Sizes @p vals and @p grads for @p nq points of @p n_comp components (no-op if they fit). */
+  template <int dim>
+  void
+  resize_point_data(const unsigned int                                nq,
+                    const unsigned int                                n_comp,
+                    std::vector<dealii::Vector<double>>              &vals,
+                    std::vector<std::vector<dealii::Tensor<1, dim>>> &grads)
+  {
+    if (vals.size() != nq || (nq > 0 && vals[0].size() != n_comp))
+      vals.assign(nq, dealii::Vector<double>(n_comp));
+    if (grads.size() != nq || (nq > 0 && grads[0].size() != n_comp))
+      grads.assign(nq, std::vector<dealii::Tensor<1, dim>>(n_comp));
+  }
+
+
+
+  template <int dim>
+  template <typename Select, typename Point, typename CellDone>
+  void
+  MixtureAssembler<dim>::for_each_point(const Vector   &ghosted,
+                                        const Select   &select,
+                                        const Point    &point,
+                                        const CellDone &cell_done,
+                                        const double    react_dt,
+                                        const double    T_a,
+                                        const bool      write_trial)
+  {
+    dealii::hp::FEValues<dim>                        &hp_fe_values = cell_values();
+    std::vector<dealii::Vector<double>>              &vals         = scratch_values;
+    std::vector<std::vector<dealii::Tensor<1, dim>>> &grads        = scratch_gradients;
+    physics::PointEvaluation                          e;
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && select(cell))
+        {
+          hp_fe_values.reinit(cell);
+          const dealii::FEValues<dim> &fv = hp_fe_values.get_present_fe_values();
+          const unsigned int           nq = fv.n_quadrature_points;
+          resize_point_data<dim>(nq, disc.n_components, vals, grads);
+          fv.get_function_values(ghosted, vals);
+          fv.get_function_gradients(ghosted, grads);
+          const auto hist = history.get_data(cell);
+          for (unsigned int q = 0; q < nq; ++q)
+            {
+              evaluate_point(vals[q],
+                             grads[q],
+                             fv.quadrature_point(q)[0],
+                             hist[q].get(),
+                             react_dt,
+                             T_a,
+                             write_trial,
+                             false,
+                             e,
+                             disc.is_solid(cell));
+              point(cell, fv, q, vals[q], e, *hist[q]);
+            }
+          cell_done(cell);
+        }
+  }
+} // namespace thrombosim

@@ -1,0 +1,54 @@
+#pragma once
+
+/**
+ * @file
+ * The time series for ParaView: per output step one .vtu piece per rank, a .pvtu record and
+ * the solution.pvd collection, each written atomically. Every field is point data at the
+ * vertices of each cell (one patch per cell): the nodal fields u, p-tilde and each solute,
+ * and the cell averages of J, p, the Cauchy stress, the fluxes, d_zz of each solute and,
+ * with fibres, rho_f, rho_c, phi_s and the mean fibre stretches; the region and the rank.
+ */
+
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <thrombosim/assembly/discretisation.h>
+#include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/physics/mixture_material.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace thrombosim
+{
+  struct Parameters;
+
+  template <int dim>
+  class SolutionWriter
+  {
+  public:
+    SolutionWriter(const Discretisation<dim>      &disc,
+                   MixtureAssembler<dim>          &assembler,
+                   const physics::MixtureMaterial &material,
+                   const Parameters               &par);
+
+    /** Writes output step @p step of the converged state @p ghosted at @p step_data.time. */
+    void
+    write(const unsigned int                           step,
+          const dealii::TrilinosWrappers::MPI::Vector &ghosted,
+          const StepData                              &step_data);
+
+  private:
+    const Discretisation<dim>                  &disc;
+    MixtureAssembler<dim>                      &assembler;
+    const physics::MixtureMaterial             &material;
+    const Parameters                           &par;
+    std::vector<std::pair<double, std::string>> pvd_records;
+
+    /** Per cell the averages of the quadrature-point quantities, and their names. */
+    std::vector<dealii::Vector<float>>
+    cell_averages(const dealii::TrilinosWrappers::MPI::Vector &ghosted,
+                  const StepData                              &step_data,
+                  std::vector<std::string>                    &names);
+  };
+} // namespace thrombosim

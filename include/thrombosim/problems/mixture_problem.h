@@ -1,0 +1,132 @@
+#pragma once
+
+/**
+ * @file
+ * The finite-strain mixture problem of a run (MODEL.md sections 1, 2, 5): a fluid-saturated
+ * porous solid with solutes, in Total Lagrangian form, with unknowns u (FE_Q(k_u)^dim),
+ * p-tilde (FE_Q(k_p)) and each solute (FE_Q(k_c)), discretised in time by backward Euler and
+ * solved by Newton's method with the exact consistent Jacobian. This class wires the parts:
+ * the mesh (problems/meshes.h), the spaces (assembly/discretisation.h), the material
+ * (physics/mixture_material.h), the boundary conditions and the assembler (assembly/), Newton
+ * and the linear solver (solvers/), and the outputs (io/); it owns the state and the time loop.
+ *
+ * Axisymmetric runs use dim = 2 with x = r, y = z: every point quantity is a 3x3 tensor whose
+ * third index is the hoop direction, F_tt = 1 + u_r / R, and integrals carry 2 pi R.
+ */
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <thrombosim/assembly/boundary_conditions.h>
+#include <thrombosim/assembly/discretisation.h>
+#include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/base/load_curve.h>
+#include <thrombosim/io/parameters.h>
+#include <thrombosim/io/reports.h>
+#include <thrombosim/io/vtu_output.h>
+#include <thrombosim/physics/mixture_material.h>
+#include <thrombosim/solvers/linear_solver.h>
+#include <thrombosim/solvers/newton.h>
+#include <thrombosim/thrombosim.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace thrombosim
+{
+  template <int dim>
+  class MixtureProblem final : public NonlinearSystem
+  {
+  public:
+    MixtureProblem(const Parameters &par, const bool quiet, const std::string &prm_text);
+
+    /** The mesh, the spaces, the initial state and the matrix pattern. */
+    void
+    setup();
+
+    /** The time loop; writes the outputs as it goes. */
+    RunSummary
+    run();
+
+    /**
+     * After @p steps steps, the largest relative difference (per field block) between the
+     * assembled Jacobian and central finite differences of the residual at a randomly
+     * perturbed state (one rank).
+     */
+    double
+    jacobian_error(const unsigned int steps, const double perturbation);
+
+    /** Mesh and dof counts after setup(). */
+    const RunSummary &
+    setup_summary() const
+    {
+      return summary;
+    }
+
+    // NonlinearSystem
+    const std::vector<std::string> &
+    field_names() const override
+    {
+      return names;
+    }
+    void
+    set_constraints(const bool homogeneous) override;
+    void
+    assemble(const bool with_matrix, const Vector &state, Vector &rhs) override;
+    void
+    solve(Vector &rhs, Vector &update) override;
+    void
+    field_norms(const Vector        &v,
+                const bool           skip_constrained,
+                std::vector<double> &norms) const override;
+    void
+    state_changed(const Vector &state) override;
+
+  private:
+    MPI_Comm                                          mpi;
+    const Parameters                                  par;
+    const bool                                        quiet;
+    const std::string                                 prm_text;
+    dealii::ConditionalOStream                        pcout;
+    LoadCurveRegistry                                 curves;
+    dealii::parallel::distributed::Triangulation<dim> tria;
+    Discretisation<dim>                               disc;
+    const physics::MixtureMaterial                    material;
+    BoundaryConditions<dim>                           bcs;
+    MixtureAssembler<dim>                             assembler;
+    LinearSolver                                      linear_solver;
+    NewtonSolver                                      newton;
+    std::vector<std::string>                          names;
+    std::vector<dealii::types::material_id>           mixture_ids; // material ids of mixture cells
+    std::unique_ptr<Reports<dim>>                     reports;
+    SolutionWriter<dim>                               writer;
+
+    dealii::TrilinosWrappers::SparseMatrix jacobian;
+    Vector                                 solution, solution_ghosted;
+
+    /** The step being solved: time, dt, the reaction part of the step, loads. */
+    StepData      step_data;
+    std::string   history_report; // memory of the fibre history, after each commit
+    std::ofstream log;
+    RunSummary    summary;
+
+    /** The time of the state (and the loads at it). */
+    void
+    set_time(const double t);
+    /** The step t_old -> t_new of size dt (as the stepper gave it) as the assembly sees it. */
+    void
+    set_step(const double t_old, const double t_new, const double dt);
+    void
+    check_boundary_ids() const;
+    void
+    set_initial_state();
+    void
+    commit_history();
+    void
+    log_line(const std::string &s);
+  };
+} // namespace thrombosim

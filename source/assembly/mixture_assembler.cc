@@ -1,0 +1,582 @@
+/**
+ * @file
+ * Cell and face loops of the mixture problem (assembly/mixture_assembler.h).
+ */
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/full_matrix.h>
+
+#include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/base/exceptions.h>
+
+#include <string>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /**
+     * row[j] += sum_k a[k] d[k][j], j < n, for K = 1..4 terms: the row updates of the cell
+     * matrix. Out of line with restrict-qualified pointers and split at an even count, so that
+     * the compiler vectorises the main loop (the same operations per entry as a plain loop).
+     */
+    template <unsigned int K>
+    __attribute__((noinline)) void
+    add_rows(double *__restrict row,
+             const double *const (&d)[K],
+             const double (&a)[K],
+             const unsigned int n)
+    {
+      const double *__restrict d0 = d[0];
+      const double *__restrict d1 = d[K > 1 ? 1 : 0];
+      const double *__restrict d2 = d[K > 2 ? 2 : 0];
+      const double *__restrict d3 = d[K > 3 ? 3 : 0];
+      const double a0 = a[0], a1 = a[K > 1 ? 1 : 0], a2 = a[K > 2 ? 2 : 0], a3 = a[K > 3 ? 3 : 0];
+      const unsigned int n2 = n & ~1u;
+      for (unsigned int j = 0; j < n2; ++j)
+        {
+          double v = a0 * d0[j];
+          if constexpr (K > 1)
+            v += a1 * d1[j];
+          if constexpr (K > 2)
+            v += a2 * d2[j];
+          if constexpr (K > 3)
+            v += a3 * d3[j];
+          row[j] += v;
+        }
+      for (unsigned int j = n2; j < n; ++j)
+        {
+          double v = a0 * d0[j];
+          if constexpr (K > 1)
+            v += a1 * d1[j];
+          if constexpr (K > 2)
+            v += a2 * d2[j];
+          if constexpr (K > 3)
+            v += a3 * d3[j];
+          row[j] += v;
+        }
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  MixtureAssembler<dim>::MixtureAssembler(const Discretisation<dim>      &disc,
+                                          const physics::MixtureMaterial &material,
+                                          const BoundaryConditions<dim>  &bcs)
+    : disc(disc)
+    , material(material)
+    , bcs(bcs)
+  {}
+
+
+
+  template <int dim>
+  hp::FEValues<dim> &
+  MixtureAssembler<dim>::cell_values()
+  {
+    if (!cached_cell_values)
+      cached_cell_values =
+        std::make_unique<hp::FEValues<dim>>(disc.mapping,
+                                            disc.fe,
+                                            disc.quadrature,
+                                            update_values | update_gradients |
+                                              update_quadrature_points | update_JxW_values);
+    return *cached_cell_values;
+  }
+
+
+
+  template <int dim>
+  hp::FEFaceValues<dim> &
+  MixtureAssembler<dim>::face_values()
+  {
+    if (!cached_face_values)
+      cached_face_values =
+        std::make_unique<hp::FEFaceValues<dim>>(disc.mapping,
+                                                disc.fe,
+                                                disc.face_quadrature,
+                                                update_values | update_gradients |
+                                                  update_quadrature_points | update_normal_vectors |
+                                                  update_JxW_values);
+    return *cached_face_values;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::setup_history(const std::vector<double> &initial_concentrations)
+  {
+    for (const auto &cell : disc.tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          history.template initialize<physics::PointHistory>(cell, disc.quadrature[0].size());
+          const bool thrombus = !disc.solid_ids.count(cell->material_id());
+          for (auto &h : history.get_data(cell))
+            material.initialize(*h, thrombus, initial_concentrations);
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::evaluate_point(const dealii::Vector<double>      &values,
+                                        const std::vector<Tensor<1, dim>> &gradients,
+                                        const double                       R,
+                                        physics::PointHistory             *h,
+                                        const double                       react_dt,
+                                        const double                       T_a,
+                                        const bool                         write_trial,
+                                        const bool                         derivatives,
+                                        physics::PointEvaluation          &e,
+                                        const bool                         solid) const
+  {
+    // Point inputs x = (F, p, Grad p, c_i, Grad c_i), 3D-embedded (PointLayout).
+    const physics::PointLayout &L = material.layout();
+    Tensor<2, dim>              grad_u;
+    Tensor<1, dim>              u;
+    for (unsigned int a = 0; a < dim; ++a)
+      {
+        u[a]      = values[a];
+        grad_u[a] = gradients[a];
+      }
+    e.F = unit_symmetric_tensor<3>() + embed_gradient<dim>(grad_u, u, R, disc.axisymmetric);
+    e.x.resize(L.n_inputs());
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        e.x[L.F + 3 * a + b] = e.F[a][b];
+    e.x[L.p] = values[dim];
+    for (unsigned int a = 0; a < 3; ++a)
+      e.x[L.grad_p + a] = a < dim ? gradients[dim][a] : 0.;
+    for (unsigned int k = 0; k < L.n_solutes; ++k)
+      {
+        e.x[L.c(k)] = values[dim + 1 + k];
+        for (unsigned int a = 0; a < 3; ++a)
+          e.x[L.grad_c(k) + a] = a < dim ? gradients[dim + 1 + k][a] : 0.;
+      }
+    material.evaluate(h, react_dt, T_a, write_trial, derivatives, e, solid);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::assemble(const bool                      with_matrix,
+                                  const Vector                   &state,
+                                  Vector                         &residual,
+                                  const bool                      apply_constraints,
+                                  const StepData                 &step,
+                                  TrilinosWrappers::SparseMatrix *jacobian)
+  {
+    Vector state_ghosted(disc.owned, disc.relevant, disc.mpi);
+    state_ghosted = state;
+    if (with_matrix)
+      *jacobian = 0.;
+    residual = 0.;
+
+    FullMatrix<double>                   cell_matrix;
+    dealii::Vector<double>               cell_rhs;
+    std::vector<types::global_dof_index> dofs;
+    bool                                 failed = false;
+    std::string                          failure;
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        const unsigned int n = cell->get_fe().n_dofs_per_cell();
+        cell_matrix.reinit(n, n);
+        cell_rhs.reinit(n);
+        dofs.resize(n);
+        cell->get_dof_indices(dofs);
+        try
+          {
+            assemble_cell(cell, state_ghosted, with_matrix, step, cell_matrix, cell_rhs);
+            assemble_faces(cell, state_ghosted, with_matrix, step, cell_matrix, cell_rhs);
+          }
+        catch (const PhysicsError &ex)
+          {
+            failed  = true;
+            failure = ex.what();
+            break;
+          }
+        if (apply_constraints)
+          {
+            if (with_matrix)
+              bcs.constraints.distribute_local_to_global(
+                cell_matrix, cell_rhs, dofs, *jacobian, residual);
+            else
+              bcs.constraints.distribute_local_to_global(cell_rhs, dofs, residual);
+          }
+        else
+          residual.add(dofs, cell_rhs);
+      }
+
+    // Every rank learns of a failure anywhere, so that all of them cut the step together.
+    if (with_matrix)
+      jacobian->compress(VectorOperation::add);
+    residual.compress(VectorOperation::add);
+    if (Utilities::MPI::max(failed ? 1 : 0, disc.mpi) > 0)
+      throw PhysicsError(failed ? failure : std::string("inadmissible state on another rank"));
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::assemble_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                       const Vector           &state_ghosted,
+                                       const bool              with_matrix,
+                                       const StepData         &step,
+                                       FullMatrix<double>     &cell_matrix,
+                                       dealii::Vector<double> &cell_rhs)
+  {
+    const physics::PointLayout &L            = material.layout();
+    const unsigned int          nx           = L.n_inputs();
+    const unsigned int          no           = L.n_outputs();
+    hp::FEValues<dim>          &hp_fe_values = cell_values();
+    hp_fe_values.reinit(cell);
+    const FEValues<dim>                      &fv    = hp_fe_values.get_present_fe_values();
+    const auto                               &cfe   = cell->get_fe();
+    const unsigned int                        n     = cfe.n_dofs_per_cell();
+    const unsigned int                        nq    = fv.n_quadrature_points;
+    std::vector<dealii::Vector<double>>      &vals  = scratch_values;
+    std::vector<std::vector<Tensor<1, dim>>> &grads = scratch_gradients;
+    resize_point_data<dim>(nq, disc.n_components, vals, grads);
+    fv.get_function_values(state_ghosted, vals);
+    fv.get_function_gradients(state_ghosted, grads);
+    // Per-dof shape data at one quadrature point: the value and the 3D-embedded gradient.
+    std::vector<unsigned int> &comp  = scratch.comp;
+    std::vector<double>       &N_val = scratch.N_val;
+    std::vector<Tensor<1, 3>> &gradN = scratch.gradN;
+    // d out / d dof_j, output-major (Dj[o * n + j]). For the stress outputs it holds the
+    // whole linearised first Piola stress, solid part included (see Q below).
+    std::vector<double>      &Dj = scratch.Dj;
+    physics::PointEvaluation &e  = scratch.e;
+    comp.resize(n);
+    N_val.resize(n);
+    gradN.resize(n);
+    Dj.resize(n * no);
+    for (unsigned int i = 0; i < n; ++i)
+      comp[i] = cfe.system_to_component_index(i).first;
+
+    const auto hist = history.get_data(cell);
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        const Point<dim> &x = fv.quadrature_point(q);
+        const double      R = x[0];
+        const double      w = fv.JxW(q) * disc.weight(x);
+        evaluate_point(vals[q],
+                       grads[q],
+                       R,
+                       hist[q].get(),
+                       step.reaction_dt,
+                       step.T_a,
+                       true,
+                       with_matrix,
+                       e,
+                       disc.is_solid(cell));
+        Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
+        for (unsigned int a = 0; a < 3; ++a)
+          for (unsigned int b = 0; b < 3; ++b)
+            P[a][b] += e.out[L.P_fluid + 3 * a + b];
+        const std::vector<double> &sn = hist[q]->storage_n;
+
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            N_val[i] = fv.shape_value(i, q);
+            gradN[i] = embed_vector<dim>(fv.shape_grad(i, q));
+          }
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const unsigned int c = comp[i];
+            if (c < dim)
+              {
+                // P : G_i with G_i = e_c (x) Grad N_i (+ the hoop entry N_i / R).
+                double s = 0.;
+                for (unsigned int b = 0; b < dim; ++b)
+                  s += P[c][b] * gradN[i][b];
+                if (disc.axisymmetric && c == 0)
+                  s += P[2][2] * (N_val[i] / R);
+                cell_rhs(i) -= s * w;
+              }
+            else
+              {
+                // storage and flux outputs of this field
+                const unsigned int f        = c - dim; // 0: fluid, 1 + k: solute k
+                const unsigned int os       = L.storage(f);
+                const unsigned int of       = L.flux(f);
+                double             flux_dot = 0.;
+                for (unsigned int a = 0; a < 3; ++a)
+                  flux_dot += gradN[i][a] * e.out[of + a];
+                cell_rhs(i) -= (N_val[i] * (e.out[os] - sn[f]) - step.dt * flux_dot) * w;
+              }
+          }
+
+        if (with_matrix)
+          add_point_matrix(n, nx, no, R, w, step.dt, cell_matrix);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::add_point_matrix(const unsigned int  n,
+                                          const unsigned int  nx,
+                                          const unsigned int  no,
+                                          const double        R,
+                                          const double        w,
+                                          const double        dt,
+                                          FullMatrix<double> &cell_matrix)
+  {
+    const physics::PointLayout      &L     = material.layout();
+    const std::vector<unsigned int> &comp  = scratch.comp;
+    const std::vector<double>       &N_val = scratch.N_val;
+    const std::vector<Tensor<1, 3>> &gradN = scratch.gradN;
+    std::vector<double>             &Dj    = scratch.Dj;
+    const physics::PointEvaluation  &e     = scratch.e;
+
+
+    // The linearised first Piola stress for a displacement gradient G is
+    //   dP(G) = D_P : G + G S + F (CC : sym(F^T G)),
+    // and the u rows take G_i : dP(G_j) (because sym(F^T G_i) : A = G_i : F A for
+    // a symmetric A). dP is linear in G: Q[3a+b] = dP(e_a (x) e_b), so that a
+    // u dof, whose G_j has one row (plus the hoop entry), needs 3 (4) terms.
+    const double      *D = e.D.data();
+    double             Q[9][9];
+    const Tensor<2, 3> FT = transpose(e.F);
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        {
+          double *q_ab = Q[3 * a + b];
+          // sym(F^T (e_a (x) e_b)) = sym(F[a][.] (x) e_b)
+          SymmetricTensor<2, 3> dE;
+          for (unsigned int r = 0; r < 3; ++r)
+            dE[r][b] += (r == b ? 1. : 0.5) * FT[r][a];
+          const Tensor<2, 3> T = e.F * Tensor<2, 3>(e.CC * dE);
+          for (unsigned int r = 0; r < 3; ++r)
+            for (unsigned int s = 0; s < 3; ++s)
+              q_ab[3 * r + s] = D[(L.P_fluid + 3 * r + s) * nx + L.F + 3 * a + b] + T[r][s] +
+                                (r == a ? e.S[b][s] : 0.);
+        }
+
+    // Everything that depends on j alone.
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        const unsigned int c = comp[j];
+        if (c < dim)
+          {
+            // the non-zero entries of G_j: (c, b) and the hoop entry (2, 2)
+            unsigned int idx[4];
+            double       v[4];
+            unsigned int m = 0;
+            for (unsigned int b = 0; b < dim; ++b, ++m)
+              {
+                idx[m] = L.F + 3 * c + b;
+                v[m]   = gradN[j][b];
+              }
+            if (disc.axisymmetric && c == 0)
+              {
+                idx[m] = L.F + 8;
+                v[m]   = N_val[j] / R;
+                ++m;
+              }
+            for (unsigned int o = L.P_fluid; o < L.P_fluid + 9; ++o)
+              {
+                double s = 0.;
+                for (unsigned int k = 0; k < m; ++k)
+                  s += v[k] * Q[idx[k]][o];
+                Dj[o * n + j] = s;
+              }
+            for (unsigned int o = L.P_fluid + 9; o < no; ++o)
+              {
+                const double *row = &D[o * nx];
+                double        s   = 0.;
+                for (unsigned int k = 0; k < m; ++k)
+                  s += v[k] * row[idx[k]];
+                Dj[o * n + j] = s;
+              }
+          }
+        else
+          {
+            const unsigned int f  = c - dim;
+            const unsigned int iv = L.storage(f);
+            const unsigned int ig = L.flux(f);
+            const double       nj = N_val[j];
+            const double       g0 = gradN[j][0], g1 = gradN[j][1], g2 = gradN[j][2];
+            for (unsigned int o = 0; o < no; ++o)
+              {
+                const double *row = &D[o * nx];
+                Dj[o * n + j] = row[iv] * nj + row[ig] * g0 + row[ig + 1] * g1 + row[ig + 2] * g2;
+              }
+          }
+      }
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const unsigned int ci  = comp[i];
+        double *const      row = &cell_matrix(i, 0);
+        if (ci < dim)
+          {
+            // G_i : dP_j over the non-zero entries of G_i
+            const double *d0 = &Dj[(L.P_fluid + 3 * ci) * n];
+            const double *d1 = &Dj[(L.P_fluid + 3 * ci + 1) * n];
+            const double  a0 = gradN[i][0] * w, a1 = gradN[i][1] * w;
+            if (dim == 3)
+              add_rows<3>(row,
+                          {d0, d1, &Dj[(L.P_fluid + 3 * ci + 2) * n]},
+                          {a0, a1, gradN[i][2] * w},
+                          n);
+            else
+              add_rows<2>(row, {d0, d1}, {a0, a1}, n);
+            if (disc.axisymmetric && ci == 0)
+              add_rows<1>(row, {&Dj[(L.P_fluid + 8) * n]}, {N_val[i] / R * w}, n);
+          }
+        else
+          {
+            const unsigned int f  = ci - dim;
+            const unsigned int os = L.storage(f);
+            const unsigned int of = L.flux(f);
+            add_rows<4>(
+              row,
+              {&Dj[os * n], &Dj[of * n], &Dj[(of + 1) * n], &Dj[(of + 2) * n]},
+              {N_val[i] * w, -dt * w * gradN[i][0], -dt * w * gradN[i][1], -dt * w * gradN[i][2]},
+              n);
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::assemble_faces(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                        const Vector           &state_ghosted,
+                                        const bool              with_matrix,
+                                        const StepData         &step,
+                                        FullMatrix<double>     &cell_matrix,
+                                        dealii::Vector<double> &cell_rhs)
+  {
+    const FaceLoads                          &loads          = step.loads;
+    hp::FEFaceValues<dim>                    &hp_face_values = face_values();
+    const unsigned int                        n              = cell->get_fe().n_dofs_per_cell();
+    const std::vector<unsigned int>          &comp           = scratch.comp;
+    std::vector<double>                      &N_val          = scratch.N_val;
+    std::vector<dealii::Vector<double>>      &fvals          = scratch.face_values;
+    std::vector<std::vector<Tensor<1, dim>>> &fgrads         = scratch.face_gradients;
+    for (const auto f : cell->face_indices())
+      {
+        if (!cell->face(f)->at_boundary())
+          continue;
+        const types::boundary_id bid = cell->face(f)->boundary_id();
+        if (!loads.acts_on(bid, disc.n_solutes))
+          continue;
+        const auto pit = loads.pressure.find(bid);
+        const auto fit = loads.fluid_flux.find(bid);
+        hp_face_values.reinit(cell, f);
+        const FEFaceValues<dim> &ff = hp_face_values.get_present_fe_values();
+        const unsigned int       nf = ff.n_quadrature_points;
+        resize_point_data<dim>(nf, disc.n_components, fvals, fgrads);
+        ff.get_function_values(state_ghosted, fvals);
+        ff.get_function_gradients(state_ghosted, fgrads);
+        for (unsigned int q = 0; q < nf; ++q)
+          {
+            const Point<dim> &x = ff.quadrature_point(q);
+            const double      w = ff.JxW(q) * disc.weight(x);
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                if (comp[i] == dim && fit != loads.fluid_flux.end())
+                  cell_rhs(i) -= step.dt * ff.shape_value(i, q) * fit->second * w;
+                if (comp[i] > dim)
+                  {
+                    const auto it = loads.solute_flux.find({bid, comp[i] - dim - 1});
+                    if (it != loads.solute_flux.end())
+                      cell_rhs(i) -= step.dt * ff.shape_value(i, q) * it->second * w;
+                  }
+              }
+            if (pit == loads.pressure.end())
+              continue;
+            const double   pn = pit->second;
+            Tensor<2, dim> gu;
+            Tensor<1, dim> uv;
+            for (unsigned int a = 0; a < dim; ++a)
+              {
+                uv[a] = fvals[q][a];
+                gu[a] = fgrads[q][a];
+              }
+            const Tensor<2, 3> F =
+              unit_symmetric_tensor<3>() + embed_gradient<dim>(gu, uv, x[0], disc.axisymmetric);
+            const double       J      = determinant(F);
+            const Tensor<2, 3> F_inv  = invert(F);
+            const Tensor<1, 3> N0     = embed_vector<dim>(ff.normal_vector(q));
+            const Tensor<1, 3> FinvTN = transpose(F_inv) * N0;
+            const Tensor<1, 3> t      = (pn * J) * FinvTN; // = -traction * da/dA
+            for (unsigned int i = 0; i < n; ++i)
+              if (comp[i] < dim)
+                cell_rhs(i) -= ff.shape_value(i, q) * t[comp[i]] * w;
+            if (!with_matrix)
+              continue;
+            for (unsigned int i = 0; i < n; ++i)
+              N_val[i] = ff.shape_value(i, q);
+            for (unsigned int j = 0; j < n; ++j)
+              {
+                const unsigned int cj = comp[j];
+                if (cj >= dim)
+                  continue;
+                Tensor<2, 3>         Gj;
+                const Tensor<1, dim> gN = ff.shape_grad(j, q);
+                for (unsigned int b = 0; b < dim; ++b)
+                  Gj[cj][b] = gN[b];
+                if (disc.axisymmetric && cj == 0)
+                  Gj[2][2] = N_val[j] / x[0];
+                const Tensor<2, 3> Lj = Gj * F_inv;
+                const Tensor<1, 3> dt_vec =
+                  (pn * J) * (trace(Lj) * FinvTN - transpose(Lj) * FinvTN);
+                for (unsigned int i = 0; i < n; ++i)
+                  if (comp[i] < dim)
+                    cell_matrix(i, j) += N_val[i] * dt_vec[comp[i]] * w;
+              }
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  materials::HistoryMemory
+  MixtureAssembler<dim>::commit_history(const Vector &ghosted,
+                                        const double  react_dt,
+                                        const double  T_a,
+                                        double       &n_points)
+  {
+    materials::HistoryMemory memory;
+    n_points = 0.;
+    for_each_point(
+      ghosted,
+      [](const auto &) { return true; },
+      [&](const auto &,
+          const auto &,
+          unsigned int,
+          const auto &,
+          const physics::PointEvaluation &e,
+          physics::PointHistory          &h) {
+        material.commit(h, e);
+        if (h.fibres)
+          {
+            memory += h.fibres->memory();
+            n_points += 1.;
+          }
+      },
+      [](const auto &) {},
+      react_dt,
+      T_a,
+      true);
+    return memory;
+  }
+
+  template class MixtureAssembler<2>;
+  template class MixtureAssembler<3>;
+} // namespace thrombosim

@@ -1,0 +1,107 @@
+/**
+ * @file
+ * The adapters from a run's parameters to its components (io/material_parameters.h).
+ */
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/load_curve.h>
+#include <thrombosim/io/material_parameters.h>
+
+namespace thrombosim
+{
+  materials::ReactiveFibreParameters
+  reactive_fibre_parameters(const Parameters &p)
+  {
+    materials::ReactiveFibreParameters r;
+    const auto                        &t = p.thrombus;
+    for (const bool fibrin : {true, false})
+      {
+        const Parameters::Fibre          &f = fibrin ? t.fibrin : t.collagen;
+        materials::FibreFamilyParameters &m = fibrin ? r.fibrin : r.collagen;
+        m.k1                                = f.k1;
+        m.k2                                = f.k2;
+        m.lambda_p                          = f.prestretch;
+        m.rho0                              = f.rho0;
+        m.tension_only                      = t.tension_only;
+        m.merge_tolerance                   = t.merge_tolerance;
+      }
+    r.fibrin_kinetics.k0      = t.fibrin.rate;
+    r.fibrin_kinetics.gamma   = t.fibrin.gamma;
+    r.collagen_kinetics.k0    = t.collagen.rate;
+    r.collagen_kinetics.gamma = t.collagen.gamma;
+    r.collagen_kinetics.M     = t.collagen.molar_mass;
+    r.rho_T_f                 = t.fibrin.true_density;
+    r.rho_T_c                 = t.collagen.true_density;
+    r.phi_s0                  = p.material.phi_s0;
+    return r;
+  }
+
+
+
+  physics::MixtureMaterial::Settings
+  material_settings(const Parameters &p)
+  {
+    physics::MixtureMaterial::Settings s;
+    s.ground_mu              = p.material.mu;
+    s.ground_lambda          = p.material.lambda;
+    s.wall_mu                = p.solid_region.mu;
+    s.wall_lambda            = p.solid_region.lambda;
+    s.phi_s0                 = p.material.phi_s0;
+    s.active_stress          = p.thrombus.active_stress;
+    const auto law           = p.material.permeability_law == "isochoric" ?
+                                 materials::TransportLaw::isochoric :
+                                 materials::TransportLaw::printed;
+    s.transport.permeability = materials::StrainDependentTensor(p.material.p0, p.material.p1, law);
+    s.transport.R_theta      = p.solutes.gas_constant * p.solutes.temperature;
+    s.transport.R_theta_Phi  = s.transport.R_theta * p.solutes.osmotic_coefficient;
+    for (const auto &sol : p.solutes.list)
+      {
+        physics::SoluteTransport st;
+        st.diffusivity =
+          materials::StrainDependentTensor(sol.d0,
+                                           sol.d1,
+                                           sol.isochoric ? materials::TransportLaw::isochoric :
+                                                           materials::TransportLaw::printed);
+        st.d_free = sol.d_free;
+        s.transport.solutes.push_back(st);
+        s.solute_names.push_back(sol.name);
+      }
+    s.plasmin_concentration    = p.thrombus.plasmin_concentration;
+    s.fibroblast_concentration = p.thrombus.fibroblast_concentration;
+    if (p.thrombus.fibres)
+      {
+        s.fibres = reactive_fibre_parameters(p);
+        for (unsigned int k = 0; k < p.solutes.list.size(); ++k)
+          {
+            if (p.solutes.list[k].name == p.thrombus.plasmin_solute)
+              s.plasmin_index = k;
+            if (p.solutes.list[k].name == p.thrombus.fibroblast_solute)
+              s.fibroblast_index = k;
+          }
+      }
+    return s;
+  }
+
+
+
+  TimeStepper::Settings
+  run_time_settings(const Parameters &p, const LoadCurveRegistry &curves)
+  {
+    TimeStepper::Settings ts;
+    ts.start_time           = 0.;
+    ts.end_time             = p.time.end_time;
+    ts.initial_step         = p.time.initial_step;
+    ts.min_step             = p.time.min_step;
+    ts.max_step             = p.time.max_step;
+    ts.growth               = p.time.growth;
+    ts.cutback              = p.time.cutback;
+    ts.easy_iterations      = p.time.easy_iterations;
+    ts.must_points          = p.time.must_points;
+    ts.reset_at_must_points = p.time.reset_at_must_points;
+    for (const double b : curves.all_breakpoints())
+      ts.must_points.push_back(b);
+    if (p.thrombus.fibres && p.thrombus.reactions_start > 0.)
+      ts.must_points.push_back(p.thrombus.reactions_start);
+    return ts;
+  }
+} // namespace thrombosim

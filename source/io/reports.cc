@@ -1,0 +1,382 @@
+/**
+ * @file
+ * The per-step tables of a run (io/reports.h).
+ */
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/io/output_files.h>
+#include <thrombosim/io/parameters.h>
+#include <thrombosim/io/reports.h>
+#include <thrombosim/materials/microsphere.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  template <int dim>
+  Reports<dim>::Reports(const Discretisation<dim>             &disc,
+                        MixtureAssembler<dim>                 &assembler,
+                        const physics::MixtureMaterial        &material,
+                        const Parameters                      &par,
+                        const std::vector<types::material_id> &mixture_ids,
+                        RunSummary                            &summary)
+    : disc(disc)
+    , assembler(assembler)
+    , material(material)
+    , par(par)
+    , mixture_ids(mixture_ids)
+    , summary(summary)
+  {}
+
+
+
+  template <int dim>
+  unsigned int
+  Reports<dim>::n_per_probe() const
+  {
+    return n_basic() + (material.fibres() ? 3 + 2 * materials::n_microsphere_directions : 0);
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  Reports<dim>::probe_values(const Vector &ghosted) const
+  {
+    const unsigned int n_comp = disc.n_components;
+    const unsigned int zz     = disc.axisymmetric ? 1 : 2; // the z axis in the 3x3 embedding
+    // Probes: the rank owning the cell around the point evaluates; a sum gathers the values.
+    // Per probe: u (dim), p-tilde, J, then per solute c and d_zz; with fibres rho_f, rho_c,
+    // phi_s and the 45 + 45 densities per direction, from the nearest quadrature point.
+    constexpr unsigned int n_dir       = materials::n_microsphere_directions;
+    const unsigned int     n_basic     = this->n_basic();
+    const unsigned int     n_per_probe = this->n_per_probe();
+    std::vector<double>    local(par.output.probes.size() * n_per_probe, 0.);
+    std::vector<double>    found(par.output.probes.size(), 0.);
+    for (unsigned int k = 0; k < par.output.probes.size(); ++k)
+      {
+        Point<dim> x;
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = par.output.probes[k].x[d];
+        try
+          {
+            const auto cp =
+              GridTools::find_active_cell_around_point(disc.mapping, disc.dof_handler, x);
+            if (cp.first.state() != IteratorState::valid || !cp.first->is_locally_owned())
+              continue;
+            const Quadrature<dim> qx(GeometryInfo<dim>::project_to_unit_cell(cp.second));
+            FEValues<dim>         fv(disc.mapping[0],
+                             cp.first->get_fe(),
+                             qx,
+                             update_values | update_gradients);
+            fv.reinit(cp.first);
+            std::vector<dealii::Vector<double>>      v(1, dealii::Vector<double>(n_comp));
+            std::vector<std::vector<Tensor<1, dim>>> g(1, std::vector<Tensor<1, dim>>(n_comp));
+            fv.get_function_values(ghosted, v);
+            fv.get_function_gradients(ghosted, g);
+            physics::PointEvaluation e;
+            assembler.evaluate_point(v[0],
+                                     g[0],
+                                     std::max(x[0], 1e-12),
+                                     nullptr,
+                                     0.,
+                                     0.,
+                                     false,
+                                     false,
+                                     e,
+                                     disc.is_solid(cp.first));
+            double *out = &local[k * n_per_probe];
+            for (unsigned int a = 0; a <= dim; ++a)
+              out[a] = v[0][a];
+            out[dim + 1]                   = e.J;
+            const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+            for (unsigned int s = 0; s < disc.n_solutes; ++s)
+              {
+                const auto &st           = material.transport().solutes[s];
+                out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
+                out[dim + 2 + 2 * s + 1] = st.diffusivity.component(e.J, bb[zz][zz]);
+              }
+            if (material.fibres() && !disc.is_solid(cp.first))
+              {
+                // The quadrature point of the cell nearest to the probe.
+                FEValues<dim> fq(disc.mapping[0],
+                                 cp.first->get_fe(),
+                                 disc.quadrature[0],
+                                 update_quadrature_points);
+                fq.reinit(cp.first);
+                unsigned int best = 0;
+                for (unsigned int q = 1; q < fq.n_quadrature_points; ++q)
+                  if (fq.quadrature_point(q).distance(x) < fq.quadrature_point(best).distance(x))
+                    best = q;
+                const auto &st = *assembler.point_history(cp.first, best).fibres;
+                const bool  tr = st.trial.valid; // the step's end state
+                double     *fo = out + n_basic;
+                fo[2]          = tr ? st.trial.phi_s : st.old.phi_s;
+                const auto &w  = materials::microsphere_rule().weights;
+                for (unsigned int b = 0; b < n_dir; ++b)
+                  {
+                    fo[3 + b]         = tr ? st.trial.rho_f[b] : st.old.fibrin.rho[b];
+                    fo[3 + n_dir + b] = tr ? st.trial.rho_c[b] : st.old.collagen.rho[b];
+                    fo[0] += w[b] * fo[3 + b];
+                    fo[1] += w[b] * fo[3 + n_dir + b];
+                  }
+              }
+            found[k] = 1.;
+          }
+        catch (const std::exception &)
+          {}
+      }
+    Utilities::MPI::sum(local, disc.mpi, local);
+    Utilities::MPI::sum(found, disc.mpi, found);
+    for (unsigned int k = 0; k < found.size(); ++k)
+      {
+        if (found[k] == 0.)
+          throw InputError("Output/Probes: point '" + par.output.probes[k].name +
+                           "' is outside the mesh");
+        for (unsigned int j = 0; j < n_per_probe; ++j)
+          local[k * n_per_probe + j] /= found[k];
+      }
+
+    Utilities::MPI::sum(local, disc.mpi, local);
+    Utilities::MPI::sum(found, disc.mpi, found);
+    for (unsigned int k = 0; k < found.size(); ++k)
+      {
+        if (found[k] == 0.)
+          throw InputError("Output/Probes: point '" + par.output.probes[k].name +
+                           "' is outside the mesh");
+        for (unsigned int j = 0; j < n_per_probe; ++j)
+          local[k * n_per_probe + j] /= found[k];
+      }
+    return local;
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  Reports<dim>::boundary_values(const Vector &solution, const StepData &step)
+  {
+    const unsigned int n_comp = disc.n_components;
+    // Boundary reports from the unconstrained residual: at a boundary dof the internal force
+    // of the converged state is the reaction; for p-tilde and each solute it is the step's
+    // change of the amount, -dt times the outflow.
+    std::vector<double> bvals;
+    if (!par.output.boundary_reports.empty())
+      {
+        Vector full(disc.owned, disc.mpi);
+        assembler.assemble(false, solution, full, false, step, nullptr);
+        std::vector<double>                  sums(par.output.boundary_reports.size() * n_comp, 0.);
+        std::vector<types::global_dof_index> fdofs;
+        for (unsigned int k = 0; k < par.output.boundary_reports.size(); ++k)
+          {
+            std::set<types::global_dof_index> seen;
+            // Ghost cells too: a dof this rank owns may lie only on a neighbour's face.
+            for (const auto &cell : disc.dof_handler.active_cell_iterators())
+              if (!cell->is_artificial())
+                for (const auto f : cell->face_indices())
+                  if (cell->face(f)->at_boundary() &&
+                      cell->face(f)->boundary_id() == par.output.boundary_reports[k])
+                    {
+                      const auto &cfe = cell->get_fe();
+                      fdofs.resize(cfe.n_dofs_per_face());
+                      cell->face(f)->get_dof_indices(fdofs, cell->active_fe_index());
+                      for (unsigned int i = 0; i < fdofs.size(); ++i)
+                        if (disc.owned.is_element(fdofs[i]) && seen.insert(fdofs[i]).second)
+                          sums[k * n_comp + cfe.face_system_to_component_index(i).first] -=
+                            full[fdofs[i]];
+                    }
+          }
+        Utilities::MPI::sum(sums, disc.mpi, sums);
+        for (unsigned int k = 0; k < par.output.boundary_reports.size(); ++k)
+          {
+            // Sum of R_u at the boundary's dofs: the force the supports apply, int P N dA.
+            for (unsigned int c = 0; c < dim; ++c)
+              bvals.push_back(sums[k * n_comp + c]);
+            for (unsigned int c = dim; c < n_comp; ++c)
+              bvals.push_back(-sums[k * n_comp + c] / step.dt);
+          }
+      }
+
+    return bvals;
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  Reports<dim>::amounts(const Vector &ghosted, const StepData &step)
+  {
+    const physics::PointLayout &L = material.layout();
+    // Total amount of each solute, int (J - phi_s) c dV, and the fluid volume.
+    // With several mixture regions, also per region (material id) after the totals.
+    const unsigned int n_per    = 1 + disc.n_solutes;
+    const unsigned int n_groups = mixture_ids.size() > 1 ? 1 + mixture_ids.size() : 1;
+    // With fibres, after the groups: mixture volume int J, solid volume int phi_s, and the
+    // fibrin and collagen masses int rho dV (referential densities, reference volume).
+    const unsigned int  n_fibre_amounts = material.fibres() ? 4 : 0;
+    std::vector<double> amounts(n_per * n_groups + n_fibre_amounts, 0.);
+    assembler.for_each_point(
+      ghosted,
+      [&](const auto &cell) { return !disc.is_solid(cell); }, // the mixture's amounts only
+      [&](const auto        &cell,
+          const auto        &fv,
+          const unsigned int q,
+          const auto &,
+          const physics::PointEvaluation &e,
+          const physics::PointHistory &) {
+        const double       w = fv.JxW(q) * disc.weight(fv.quadrature_point(q));
+        const unsigned int g =
+          n_groups == 1 ?
+            0 :
+            1 + (std::find(mixture_ids.begin(), mixture_ids.end(), cell->material_id()) -
+                 mixture_ids.begin());
+        // The total (group 0), and the region's own group when there are several.
+        const unsigned int groups[2] = {0u, g};
+        for (unsigned int k = 0; k < (g > 0 ? 2u : 1u); ++k)
+          {
+            amounts[groups[k] * n_per] += e.out[L.fluid_storage] * w;
+            for (unsigned int s = 0; s < disc.n_solutes; ++s)
+              amounts[groups[k] * n_per + 1 + s] += e.out[L.solute_storage(s)] * w;
+          }
+        if (n_fibre_amounts > 0)
+          {
+            double *fa = &amounts[n_per * n_groups];
+            fa[0] += e.J * w;
+            fa[1] += e.phi_s * w;
+            fa[2] += e.reaction.rho_f * w;
+            fa[3] += e.reaction.rho_c * w;
+          }
+      },
+      [](const auto &) {},
+      step.reaction_dt,
+      step.T_a,
+      true);
+    Utilities::MPI::sum(amounts, disc.mpi, amounts);
+
+    return amounts;
+  }
+
+
+
+  template <int dim>
+  void
+  Reports<dim>::set_up_tables()
+  {
+    constexpr unsigned int         n_dir = materials::n_microsphere_directions;
+    const std::vector<std::string> cn    = disc.axisymmetric ?
+                                             std::vector<std::string>{"ur", "uz"} :
+                                             std::vector<std::string>{"ux", "uy", "uz"};
+    summary.probes.columns.push_back("time");
+    for (const auto &pp : par.output.probes)
+      {
+        for (const auto &c : cn)
+          summary.probes.columns.push_back(pp.name + "_" + c);
+        summary.probes.columns.push_back(pp.name + "_p");
+        summary.probes.columns.push_back(pp.name + "_J");
+        for (const auto &sol : par.solutes.list)
+          {
+            summary.probes.columns.push_back(pp.name + "_" + sol.name);
+            summary.probes.columns.push_back(pp.name + "_" + sol.name + "_dzz");
+          }
+        if (material.fibres())
+          for (const char *c : {"_rho_f", "_rho_c", "_phi_s"})
+            summary.probes.columns.push_back(pp.name + c);
+      }
+    if (material.fibres())
+      for (const auto &pp : par.output.probes)
+        for (const char *family : {"fibrin", "collagen"})
+          {
+            Table t;
+            t.columns.push_back("time");
+            for (unsigned int b = 0; b < n_dir; ++b)
+              t.columns.push_back("d" + Utilities::int_to_string(b + 1, 2));
+            summary.direction_tables.emplace_back("probe_" + pp.name + "_" + family + ".csv", t);
+          }
+    const std::vector<std::string> fn = disc.axisymmetric ?
+                                          std::vector<std::string>{"Fr", "Fz"} :
+                                          std::vector<std::string>{"Fx", "Fy", "Fz"};
+    summary.boundaries.columns.push_back("time");
+    for (const auto id : par.output.boundary_reports)
+      {
+        for (const auto &c : fn)
+          summary.boundaries.columns.push_back("b" + std::to_string(id) + "_" + c);
+        summary.boundaries.columns.push_back("b" + std::to_string(id) + "_Q");
+        for (const auto &sol : par.solutes.list)
+          summary.boundaries.columns.push_back("b" + std::to_string(id) + "_" + sol.name + "_Q");
+      }
+    summary.amounts.columns = {"time", "fluid_volume"};
+    for (const auto &sol : par.solutes.list)
+      summary.amounts.columns.push_back(sol.name);
+    if (mixture_ids.size() > 1)
+      for (const auto id : mixture_ids)
+        {
+          summary.amounts.columns.push_back("fluid_volume@" + std::to_string(id));
+          for (const auto &sol : par.solutes.list)
+            summary.amounts.columns.push_back(sol.name + "@" + std::to_string(id));
+        }
+    if (material.fibres())
+      for (const char *c : {"mixture_volume", "solid_volume", "fibrin", "collagen"})
+        summary.amounts.columns.push_back(c);
+  }
+
+
+
+  template <int dim>
+  void
+  Reports<dim>::record(const Vector &solution, const Vector &ghosted, const StepData &step)
+  {
+    constexpr unsigned int    n_dir       = materials::n_microsphere_directions;
+    const unsigned int        n_basic     = this->n_basic();
+    const unsigned int        n_per_probe = this->n_per_probe();
+    const std::vector<double> local       = probe_values(ghosted);
+    const std::vector<double> bvals       = boundary_values(solution, step);
+    const std::vector<double> amounts     = this->amounts(ghosted, step);
+    if (summary.probes.columns.empty())
+      set_up_tables();
+    std::vector<double> row{step.time};
+    for (unsigned int k = 0; k < par.output.probes.size(); ++k)
+      {
+        const double *pv = &local[k * n_per_probe];
+        row.insert(row.end(), pv, pv + n_basic + (material.fibres() ? 3 : 0));
+        if (material.fibres())
+          for (unsigned int f = 0; f < 2; ++f)
+            {
+              std::vector<double> drow{step.time};
+              drow.insert(drow.end(),
+                          pv + n_basic + 3 + f * n_dir,
+                          pv + n_basic + 3 + (f + 1) * n_dir);
+              summary.direction_tables[2 * k + f].second.rows.push_back(drow);
+            }
+      }
+    summary.probes.rows.push_back(row);
+    std::vector<double> brow{step.time};
+    brow.insert(brow.end(), bvals.begin(), bvals.end());
+    summary.boundaries.rows.push_back(brow);
+    std::vector<double> arow{step.time};
+    arow.insert(arow.end(), amounts.begin(), amounts.end());
+    summary.amounts.rows.push_back(arow);
+
+    if (Utilities::MPI::this_mpi_process(disc.mpi) == 0 && !par.output.directory.empty())
+      for (const auto &[t, name] : {std::make_pair(&summary.probes, "probes.csv"),
+                                    std::make_pair(&summary.boundaries, "boundaries.csv"),
+                                    std::make_pair(&summary.amounts, "amounts.csv")})
+        {
+          write_atomically(par.output.directory + "/" + name, table_csv(*t));
+        }
+    if (Utilities::MPI::this_mpi_process(disc.mpi) == 0 && !par.output.directory.empty())
+      for (const auto &[name, t] : summary.direction_tables)
+        write_atomically(par.output.directory + "/" + name, direction_table_csv(t));
+  }
+
+  template class Reports<2>;
+  template class Reports<3>;
+} // namespace thrombosim

@@ -1,0 +1,167 @@
+/**
+ * @file
+ * The meshes of the built-in Mesh/Type values and Gmsh input (problems/meshes.h).
+ */
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/io/parameters.h>
+#include <thrombosim/problems/meshes.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  make_mesh(const Parameters &par, parallel::distributed::Triangulation<dim> &tria)
+  {
+    Triangulation<dim> coarse;
+    const auto        &m            = par.mesh;
+    const bool         axisymmetric = par.axisymmetric;
+    if (m.type == "box")
+      {
+        Point<dim>                p2;
+        std::vector<unsigned int> reps(dim);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            p2[d]   = m.box_size[d];
+            reps[d] = m.box_subdivisions[d];
+          }
+        GridGenerator::subdivided_hyper_rectangle(coarse, reps, Point<dim>(), p2, true);
+      }
+    else if (m.type == "annulus")
+      {
+        Point<dim> p1, p2;
+        p1[0] = m.inner_radius;
+        p2[0] = m.outer_radius;
+        p2[1] = m.length;
+        GridGenerator::subdivided_hyper_rectangle(
+          coarse, {m.radial_cells, m.axial_cells}, p1, p2, true);
+      }
+    else if (m.type == "quarter annulus" || m.type == "quarter cylinder")
+      {
+        if constexpr (dim == 3)
+          {
+            Triangulation<2> base;
+            if (m.type == "quarter annulus")
+              {
+                // A structured quarter ring: radial_cells x (2 radial_cells) cells.
+                const unsigned int       nr = m.radial_cells, nt = 2 * m.radial_cells;
+                std::vector<Point<2>>    vertices;
+                std::vector<CellData<2>> cells;
+                for (unsigned int j = 0; j <= nt; ++j)
+                  for (unsigned int i = 0; i <= nr; ++i)
+                    {
+                      const double r = m.inner_radius + (m.outer_radius - m.inner_radius) * i / nr;
+                      const double t = 0.5 * numbers::PI * j / nt;
+                      vertices.emplace_back(r * std::cos(t), r * std::sin(t));
+                    }
+                for (unsigned int j = 0; j < nt; ++j)
+                  for (unsigned int i = 0; i < nr; ++i)
+                    {
+                      CellData<2> c;
+                      c.vertices[0] = j * (nr + 1) + i;
+                      c.vertices[1] = j * (nr + 1) + i + 1;
+                      c.vertices[2] = (j + 1) * (nr + 1) + i;
+                      c.vertices[3] = (j + 1) * (nr + 1) + i + 1;
+                      cells.push_back(c);
+                    }
+                base.create_triangulation(vertices, cells, SubCellData());
+              }
+            else
+              {
+                GridGenerator::quarter_hyper_ball(base, Point<2>(), m.outer_radius);
+                base.refine_global(
+                  static_cast<unsigned int>(std::round(std::log2(std::max(1u, m.radial_cells)))));
+                Triangulation<2> flat;
+                GridGenerator::flatten_triangulation(base, flat);
+                base.clear();
+                base.copy_triangulation(flat);
+              }
+            GridGenerator::extrude_triangulation(base, m.axial_cells + 1, m.length, coarse);
+            // Boundary ids by geometry, independent of the generators' conventions.
+            const double tol = 1e-8 * m.outer_radius;
+            for (const auto &cell : coarse.active_cell_iterators())
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary())
+                  {
+                    const Point<dim>   c  = cell->face(f)->center();
+                    const double       r  = std::hypot(c[0], c[1]);
+                    types::boundary_id id = 1;
+                    if (std::abs(c[2]) < tol)
+                      id = 4;
+                    else if (std::abs(c[2] - m.length) < tol)
+                      id = 5;
+                    else if (std::abs(c[0]) < tol)
+                      id = 2;
+                    else if (std::abs(c[1]) < tol)
+                      id = 3;
+                    else if (r < 0.5 * (m.inner_radius + m.outer_radius))
+                      id = 0;
+                    cell->face(f)->set_boundary_id(id);
+                    if (id == 0 || id == 1)
+                      cell->face(f)->set_all_manifold_ids(1); // edges too
+                  }
+            coarse.set_manifold(1, CylindricalManifold<dim>(2));
+          }
+      }
+    else if (m.type == "gmsh")
+      {
+        std::ifstream in(m.file);
+        if (!in)
+          throw InputError("Mesh/File: cannot open Gmsh file '" + m.file + "'");
+        GridIn<dim> grid_in(coarse);
+        try
+          {
+            grid_in.read_msh(in);
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError("Mesh/File: '" + m.file + "' is not a readable " +
+                             std::to_string(dim) + "D Gmsh mesh: " + exception_summary(e.what()));
+          }
+      }
+    if (m.distortion > 0.)
+      GridTools::distort_random(m.distortion, coarse, true, 12345u);
+    if (axisymmetric)
+      for (const auto &v : coarse.get_vertices())
+        if (v[0] < -1e-12)
+          throw InputError("Mesh: axisymmetric meshes need r = x >= 0; found a vertex at x = " +
+                           std::to_string(v[0]));
+    // Built-in generators may colour cells (subdivided_hyper_rectangle does): start from
+    // material id 0 everywhere; Gmsh meshes keep their physical tags.
+    if (m.type != "gmsh")
+      for (const auto &cell : coarse.active_cell_iterators())
+        cell->set_material_id(0);
+    for (const auto &box : m.region_boxes)
+      for (const auto &cell : coarse.active_cell_iterators())
+        {
+          const Point<dim> c      = cell->center();
+          bool             inside = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            inside = inside && c[d] >= box.lo[d] && c[d] <= box.hi[d];
+          if (inside)
+            cell->set_material_id(box.id);
+        }
+    tria.copy_triangulation(coarse);
+    if (m.type == "quarter annulus" || m.type == "quarter cylinder")
+      tria.set_manifold(1, CylindricalManifold<dim>(2));
+    tria.refine_global(m.refinements);
+  }
+
+  template void
+  make_mesh<2>(const Parameters &, parallel::distributed::Triangulation<2> &);
+  template void
+  make_mesh<3>(const Parameters &, parallel::distributed::Triangulation<3> &);
+} // namespace thrombosim

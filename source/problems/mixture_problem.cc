@@ -1,0 +1,605 @@
+/**
+ * @file
+ * The mixture problem of a run (problems/mixture_problem.h) and the library's entry points.
+ */
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/hp/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/base/time_stepper.h>
+#include <thrombosim/io/material_parameters.h>
+#include <thrombosim/io/output_files.h>
+#include <thrombosim/problems/meshes.h>
+#include <thrombosim/problems/mixture_problem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <random>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  namespace
+  {
+    LinearSolver::Settings
+    linear_solver_settings(const Parameters &par)
+    {
+      LinearSolver::Settings s;
+      s.direct         = par.solver.type == "direct";
+      s.tolerance      = par.solver.tolerance;
+      s.max_iterations = par.solver.max_iterations;
+      return s;
+    }
+
+    NewtonSolver::Settings
+    newton_settings(const Parameters &par)
+    {
+      NewtonSolver::Settings s;
+      s.max_iterations     = par.newton.max_iterations;
+      s.residual_tolerance = par.newton.residual_tolerance;
+      s.update_tolerance   = par.newton.update_tolerance;
+      s.absolute_residual  = par.newton.absolute_residual;
+      s.line_search        = par.newton.line_search;
+      return s;
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  MixtureProblem<dim>::MixtureProblem(const Parameters  &par_in,
+                                      const bool         quiet_in,
+                                      const std::string &prm_text_in)
+    : mpi(MPI_COMM_WORLD)
+    , par(par_in)
+    , quiet(quiet_in)
+    , prm_text(prm_text_in)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 && !quiet_in)
+    , tria(MPI_COMM_WORLD)
+    , disc(MPI_COMM_WORLD, par_in.axisymmetric, par_in.solutes.list.size(), tria)
+    , material(material_settings(par_in))
+    , bcs(disc, par, curves, material.transport().R_theta_Phi)
+    , assembler(disc, material, bcs)
+    , linear_solver(linear_solver_settings(par_in))
+    , newton(newton_settings(par_in), 2 + par_in.solutes.list.size())
+    , writer(disc, assembler, material, par)
+  {
+    names = {"u", "p"};
+    for (const auto &sol : par.solutes.list)
+      names.push_back(sol.name);
+    curves.parse(par.load_curves);
+    for (const auto *list : {&par.bc.displacement,
+                             &par.bc.pressure,
+                             &par.bc.fluid_pressure,
+                             &par.bc.fluid_flux,
+                             &par.bc.concentration,
+                             &par.bc.solute_flux})
+      for (const BoundaryEntry &e : *list)
+        if (!curves.has(e.curve))
+          throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
+                           " uses load curve '" + e.curve +
+                           "', which 'Load curves/Curves' does not define");
+    if (!curves.has(par.thrombus.active_stress_curve))
+      throw InputError("Thrombus/Active stress curve: '" + par.thrombus.active_stress_curve +
+                       "' is not defined in 'Load curves/Curves'");
+    for (const BoundaryEntry &e : par.bc.displacement)
+      {
+        const std::string              allowed = par.axisymmetric ? "r z" : "x y z";
+        const std::vector<std::string> ok      = thrombosim::words(allowed);
+        if (ok.end() == std::find(ok.begin(), ok.end(), e.component))
+          throw InputError("Boundary conditions/Displacement: component '" + e.component +
+                           "' of boundary " + std::to_string(e.boundary_id) +
+                           " is not one of: " + allowed);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::check_boundary_ids() const
+  {
+    std::vector<types::boundary_id>              local = tria.get_boundary_ids();
+    std::vector<std::vector<types::boundary_id>> all   = Utilities::MPI::all_gather(mpi, local);
+    std::set<types::boundary_id>                 ids;
+    for (const auto &v : all)
+      ids.insert(v.begin(), v.end());
+    auto check = [&](const std::vector<BoundaryEntry> &list, const std::string &name) {
+      for (const BoundaryEntry &e : list)
+        if (!ids.count(e.boundary_id))
+          {
+            std::string present;
+            for (const auto id : ids)
+              present += " " + std::to_string(id);
+            throw InputError("Boundary conditions/" + name + ": the mesh has no boundary id " +
+                             std::to_string(e.boundary_id) + " (ids present:" + present + ")");
+          }
+    };
+    check(par.bc.displacement, "Displacement");
+    check(par.bc.pressure, "Pressure");
+    check(par.bc.fluid_pressure, "Fluid pressure");
+    check(par.bc.fluid_flux, "Fluid flux");
+    if (!par.mesh.solid_regions.empty())
+      ids.insert(par.mesh.interface_id);
+    check(par.bc.concentration, "Concentration");
+    check(par.bc.solute_flux, "Solute flux");
+    for (const unsigned int id : par.output.boundary_reports)
+      if (!ids.count(id))
+        throw InputError("Output/Boundary reports: the mesh has no boundary id " +
+                         std::to_string(id));
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::setup()
+  {
+    make_mesh<dim>(par, tria);
+    check_boundary_ids();
+    disc.distribute(par);
+    solution.reinit(disc.owned, mpi);
+    solution_ghosted.reinit(disc.owned, disc.relevant, mpi);
+    set_initial_state();
+
+    // The sparsity pattern must hold every Dirichlet coupling that any constraint set makes.
+    bcs.compute_dirichlet_targets(0.);
+    bcs.make_constraints(false, solution_ghosted);
+    DynamicSparsityPattern dsp(disc.relevant);
+    DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, bcs.constraints, true);
+    SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, mpi, disc.relevant);
+    jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
+
+    std::vector<double> c0;
+    for (const auto &sol : par.solutes.list)
+      c0.push_back(sol.initial);
+    assembler.setup_history(c0);
+    set_time(0.);
+    step_data.reaction_dt = 0.;
+    commit_history(); // the storage terms of the initial state, region values included
+    {
+      std::set<types::material_id> local_ids;
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() && !disc.is_solid(cell))
+          local_ids.insert(cell->material_id());
+      std::set<types::material_id> all_ids;
+      for (const auto &v : Utilities::MPI::all_gather(
+             mpi, std::vector<types::material_id>(local_ids.begin(), local_ids.end())))
+        all_ids.insert(v.begin(), v.end());
+      mixture_ids.assign(all_ids.begin(), all_ids.end());
+    }
+    {
+      hp::FEValues<dim> fv(disc.mapping,
+                           disc.fe,
+                           disc.quadrature,
+                           update_quadrature_points | update_JxW_values);
+      double            volume = 0.;
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fv.reinit(cell);
+            const auto &v = fv.get_present_fe_values();
+            for (unsigned int q = 0; q < v.n_quadrature_points; ++q)
+              volume += v.JxW(q) * disc.weight(v.quadrature_point(q));
+          }
+      summary.reference_volume = Utilities::MPI::sum(volume, mpi);
+    }
+    summary.n_dofs  = disc.dof_handler.n_dofs();
+    summary.n_cells = tria.n_global_active_cells();
+    reports = std::make_unique<Reports<dim>>(disc, assembler, material, par, mixture_ids, summary);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_initial_state()
+  {
+    // Initial state: u = 0, c = the initial concentrations, and p-tilde such that the fluid
+    // pressure p = p-tilde + R theta Phi sum c is zero.
+    {
+      std::vector<double> initial(disc.n_components, 0.);
+      for (unsigned int k = 0; k < disc.n_solutes; ++k)
+        {
+          initial[dim + 1 + k] = par.solutes.list[k].initial;
+          initial[dim] -= material.transport().R_theta_Phi * par.solutes.list[k].initial;
+        }
+      VectorTools::interpolate(disc.mapping,
+                               disc.dof_handler,
+                               Functions::ConstantFunction<dim>(initial),
+                               solution);
+      // Per-region initial concentrations (and the matching p-tilde), cell by cell; a dof shared
+      // by several cells of the region is corrected once.
+      std::vector<types::global_dof_index>                       dofs;
+      std::set<std::pair<types::global_dof_index, unsigned int>> corrected;
+      for (unsigned int k = 0; k < disc.n_solutes; ++k)
+        for (const auto &[id, value] : par.solutes.list[k].initial_by_region)
+          for (const auto &cell : disc.dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned() && cell->material_id() == id && !disc.is_solid(cell))
+              {
+                const auto &cfe = cell->get_fe();
+                dofs.resize(cfe.n_dofs_per_cell());
+                cell->get_dof_indices(dofs);
+                for (unsigned int i = 0; i < dofs.size(); ++i)
+                  if (disc.owned.is_element(dofs[i]))
+                    {
+                      const unsigned int c = cfe.system_to_component_index(i).first;
+                      if (c == dim + 1 + k)
+                        solution[dofs[i]] = value;
+                      else if (c == dim && corrected.insert({dofs[i], k}).second)
+                        solution[dofs[i]] -=
+                          material.transport().R_theta_Phi * (value - par.solutes.list[k].initial);
+                    }
+              }
+      solution.compress(VectorOperation::insert);
+      solution_ghosted = solution;
+    }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_time(const double t)
+  {
+    step_data.time = t;
+    step_data.T_a =
+      par.thrombus.active_stress * curves.get(par.thrombus.active_stress_curve).value(t);
+    step_data.loads = bcs.face_loads(t);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_step(const double t_old, const double t_new, const double dt)
+  {
+    step_data.dt = dt;
+    set_time(t_new);
+    // The part of the step after Thrombus/Reactions start.
+    step_data.reaction_dt = std::max(0., t_new - std::max(t_old, par.thrombus.reactions_start));
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_constraints(const bool homogeneous)
+  {
+    bcs.make_constraints(homogeneous, solution_ghosted);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::assemble(const bool with_matrix, const Vector &state, Vector &rhs)
+  {
+    assembler.assemble(with_matrix, state, rhs, true, step_data, &jacobian);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::solve(Vector &rhs, Vector &update)
+  {
+    linear_solver.solve(jacobian, update, rhs);
+    bcs.constraints.distribute(update);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::field_norms(const Vector        &v,
+                                   const bool           skip_constrained,
+                                   std::vector<double> &norms) const
+  {
+    std::vector<double> local(disc.n_fields, 0.);
+    norms.assign(disc.n_fields, 0.);
+    unsigned int k = 0;
+    for (const auto i : disc.owned)
+      {
+        const unsigned int f = disc.field_of_owned[k++];
+        if (skip_constrained && bcs.constraints.is_constrained(i))
+          continue;
+        local[f] += v[i] * v[i];
+      }
+    for (unsigned int f = 0; f < disc.n_fields; ++f)
+      norms[f] = std::sqrt(Utilities::MPI::sum(local[f], mpi));
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::state_changed(const Vector &state)
+  {
+    solution_ghosted = state;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::commit_history()
+  {
+    double                         n_points = 0.;
+    const materials::HistoryMemory memory =
+      assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
+    if (!material.fibres())
+      return;
+    const double sums[3] = {double(memory.bytes), double(memory.n_generations), n_points};
+    double       total[3];
+    Utilities::MPI::sum(ArrayView<const double>(sums, 3), mpi, ArrayView<double>(total, 3));
+    summary.max_generations = Utilities::MPI::max(memory.max_generations_per_direction, mpi);
+    summary.history_bytes_per_point = total[0] / std::max(total[2], 1.);
+    history_report = "fibre history: " + scientific(total[1] / std::max(total[2], 1.)) +
+                     " generations and " + scientific(summary.history_bytes_per_point) +
+                     " bytes per point, at most " + std::to_string(summary.max_generations) +
+                     " generations in one direction";
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::log_line(const std::string &s)
+  {
+    if (log.is_open())
+      log << s << '\n' << std::flush;
+    if (!quiet && !isatty(STDOUT_FILENO))
+      pcout << s << '\n';
+  }
+
+
+
+  template <int dim>
+  RunSummary
+  MixtureProblem<dim>::run()
+  {
+    Timer      timer;
+    const bool root = Utilities::MPI::this_mpi_process(mpi) == 0;
+    if (!par.output.directory.empty())
+      {
+        if (root)
+          {
+            make_directory(par.output.directory);
+            write_atomically(par.output.directory + "/parameters.prm", prm_text);
+            log.open(par.output.directory + "/log.txt");
+          }
+        MPI_Barrier(mpi);
+      }
+    log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
+             std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
+             " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
+             std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s)");
+
+    const TimeStepper::Settings ts = run_time_settings(par, curves);
+    TimeStepper                 stepper(ts);
+
+    step_data.dt = ts.initial_step;
+    set_time(0.);
+    step_data.reaction_dt = 0.;
+    solution_ghosted      = solution;
+    reports->record(solution, solution_ghosted, step_data);
+    writer.write(0, solution_ghosted, step_data);
+
+    unsigned int step = 0;
+    const bool   tty  = root && !quiet && par.output.progress && isatty(STDOUT_FILENO);
+    while (!stepper.finished())
+      {
+        const double dt    = stepper.next_step();
+        const double t_old = step_data.time;
+        set_step(t_old, t_old + dt, dt);
+        const double  time = step_data.time;
+        Vector        saved(solution);
+        NewtonHistory hist;
+        hist.time = time;
+        if (log.is_open())
+          log << "step " << step + 1 << ": t = " << time << " dt = " << dt << '\n';
+        try
+          {
+            solution_ghosted = solution;
+            bcs.compute_dirichlet_targets(time);
+            const unsigned int its =
+              newton.solve(*this, solution, hist, log.is_open() ? &log : nullptr);
+            stepper.accept(its);
+            set_time(stepper.time());
+            ++step;
+            summary.newton_iterations += its;
+            summary.newton.push_back(hist);
+            // before the commit: the reactions need the old state
+            reports->record(solution, solution_ghosted, step_data);
+            commit_history();
+            if (step % par.output.vtu_every == 0 || stepper.at_must_point() || stepper.finished())
+              writer.write(step, solution_ghosted, step_data);
+            const double elapsed = timer.wall_time();
+            const double eta =
+              elapsed / std::max(step_data.time, 1e-300) * (par.time.end_time - step_data.time);
+            std::ostringstream s;
+            s << "step " << std::setw(5) << step << "  t = " << scientific(step_data.time)
+              << " s  dt = " << scientific(dt) << " s  Newton " << its << "  elapsed " << std::fixed
+              << std::setprecision(1) << elapsed << " s  ETA " << eta << " s";
+            if (tty)
+              std::cout << '\r' << s.str() << "   " << std::flush;
+            log_line(s.str());
+            if (!history_report.empty() && log.is_open())
+              log << "  " << history_report << '\n';
+          }
+        catch (const PhysicsError &e)
+          {
+            ++summary.failed_steps;
+            solution         = saved;
+            solution_ghosted = solution;
+            set_time(t_old);
+            log_line("step failed at t = " + scientific(t_old + dt) + " (dt = " + scientific(dt) +
+                     "): " + e.what() + "; cutting the step");
+            if (!stepper.reject())
+              throw PhysicsError("cannot continue at t = " + scientific(t_old) + ": " + e.what() +
+                                 " even with the minimum step " + scientific(par.time.min_step) +
+                                 " s");
+          }
+      }
+    if (tty)
+      std::cout << '\n';
+    summary.steps        = step;
+    summary.wall_seconds = timer.wall_time();
+    log_line("done: " + std::to_string(step) + " steps, " +
+             std::to_string(summary.newton_iterations) + " Newton iterations, " +
+             std::to_string(summary.failed_steps) + " failed steps, " +
+             scientific(summary.wall_seconds) + " s");
+    return summary;
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::jacobian_error(const unsigned int steps, const double perturbation)
+  {
+    // March a few steps so that the state is deformed and the history non-trivial.
+    const double dt   = par.time.initial_step;
+    double       time = 0.;
+    set_time(0.);
+    for (unsigned int s = 0; s < steps; ++s)
+      {
+        time += dt;
+        set_step(time - dt, time, dt);
+        solution_ghosted = solution;
+        bcs.compute_dirichlet_targets(time);
+        NewtonHistory h;
+        newton.solve(*this, solution, h, nullptr);
+        commit_history();
+      }
+    // Perturb the state randomly (the Jacobian must be right away from equilibrium too).
+    std::mt19937                           gen(42);
+    std::uniform_real_distribution<double> dist(-1., 1.);
+    for (const auto i : disc.owned)
+      solution[i] += perturbation * dist(gen) * std::max(1e-3, std::abs(solution[i]));
+    solution.compress(VectorOperation::insert);
+    solution_ghosted = solution;
+    time += dt;
+    set_step(time - dt, time, dt);
+
+    bcs.constraints.clear();
+    bcs.constraints.reinit(disc.relevant);
+    bcs.constraints.close();
+    Vector rhs(disc.owned, mpi);
+    assemble(true, solution, rhs);
+    const unsigned int n = disc.dof_handler.n_dofs();
+    AssertThrow(Utilities::MPI::n_mpi_processes(mpi) == 1,
+                ExcMessage("the Jacobian check runs on one rank"));
+    FullMatrix<double> K(n, n), KFD(n, n);
+    for (unsigned int i = 0; i < n; ++i)
+      for (auto it = jacobian.begin(i); it != jacobian.end(i); ++it)
+        K(i, it->column()) = it->value();
+    Vector rp(disc.owned, mpi), rm(disc.owned, mpi);
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        const double h = 1e-6 * std::max(1e-3, std::abs(solution[j]));
+        Vector       s(solution);
+        s[j] += h;
+        s.compress(VectorOperation::insert);
+        assembler.assemble(false, s, rp, false, step_data, nullptr);
+        s[j] -= 2 * h;
+        s.compress(VectorOperation::insert);
+        assembler.assemble(false, s, rm, false, step_data, nullptr);
+        // rhs = -R
+        for (unsigned int i = 0; i < n; ++i)
+          KFD(i, j) = -(rp[i] - rm[i]) / (2 * h);
+      }
+    // Per field-pair block, so that a small block (the dt-scaled flow terms) is held to the
+    // same relative standard as the stiffness.
+    const unsigned int               n_fields = disc.n_fields;
+    std::vector<std::vector<double>> kmax(n_fields, std::vector<double>(n_fields, 0.)),
+      err(n_fields, std::vector<double>(n_fields, 0.));
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          const unsigned int a = disc.field_of_owned[i], b = disc.field_of_owned[j];
+          kmax[a][b] = std::max(kmax[a][b], std::abs(K(i, j)));
+          err[a][b]  = std::max(err[a][b], std::abs(K(i, j) - KFD(i, j)));
+        }
+    double worst = 0.;
+    for (unsigned int a = 0; a < n_fields; ++a)
+      for (unsigned int b = 0; b < n_fields; ++b)
+        if (kmax[a][b] > 0.)
+          worst = std::max(worst, err[a][b] / kmax[a][b]);
+    return worst;
+  }
+
+  template class MixtureProblem<2>;
+  template class MixtureProblem<3>;
+
+
+
+  namespace
+  {
+    std::string
+    used_parameters(ParameterHandler &prm)
+    {
+      std::ostringstream s;
+      prm.print_parameters(s, ParameterHandler::ShortPRM);
+      return s.str();
+    }
+  } // namespace
+
+  RunSummary
+  run(const RunOptions &options)
+  {
+    ParameterHandler prm;
+    Parameters       par = read_parameters(prm, options.input, options.is_text, options.overrides);
+    if (!options.output_directory.empty())
+      par.output.directory = options.output_directory;
+    const std::string text = used_parameters(prm);
+    if (par.axisymmetric)
+      {
+        MixtureProblem<2> problem(par, options.quiet, text);
+        problem.setup();
+        if (options.check_only)
+          return problem.setup_summary();
+        return problem.run();
+      }
+    MixtureProblem<3> problem(par, options.quiet, text);
+    problem.setup();
+    if (options.check_only)
+      return problem.setup_summary();
+    return problem.run();
+  }
+
+  double
+  jacobian_error(const RunOptions &options, const unsigned int steps, const double perturbation)
+  {
+    ParameterHandler prm;
+    Parameters       par = read_parameters(prm, options.input, options.is_text, options.overrides);
+    par.output.directory = "";
+    if (par.axisymmetric)
+      {
+        MixtureProblem<2> problem(par, true, "");
+        problem.setup();
+        return problem.jacobian_error(steps, perturbation);
+      }
+    MixtureProblem<3> problem(par, true, "");
+    problem.setup();
+    return problem.jacobian_error(steps, perturbation);
+  }
+} // namespace thrombosim
