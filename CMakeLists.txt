@@ -25,6 +25,7 @@ add_library(thrombosim_lib
   source/io/parameters.cc
   source/io/tables.cc
   source/assembly/mixture_problem.cc
+  source/assembly/wall_cell.cc
   source/problems/analytic.cc
   source/problems/material_point.cc
   source/materials/microsphere.cc
@@ -67,6 +68,8 @@ thrombosim_test(test_cli tests/regression/test_cli.cc)
 thrombosim_test(test_point tests/unit/test_point.cc)
 thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
 thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
+# The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
+thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
