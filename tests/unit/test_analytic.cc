@@ -983,3 +983,169 @@ TEST(FiniteStrainReference, RunsFast)
   EXPECT_LT(elapsed, 1.);
   EXPECT_LE(r.max_newton_iterations_per_step, 6u);
 }
+
+// ------------------------------------------------------------------------------------------
+// The prestretched incompressible neo-Hookean tube (the venous wall's reference, issue 11)
+// ------------------------------------------------------------------------------------------
+
+namespace
+{
+  /** int_lo^hi f by composite 5-point Gauss-Legendre on n panels (error ~ (h/2)^10 f^(10)). */
+  template <typename Function>
+  double
+  gauss_integral(const Function &f, const double lo, const double hi, const unsigned int n = 64)
+  {
+    static const double x[5] = {0.,
+                                -0.5384693101056830910363,
+                                0.5384693101056830910363,
+                                -0.9061798459386639927976,
+                                0.9061798459386639927976};
+    static const double w[5] = {0.5688888888888888888889,
+                                0.4786286704993664680413,
+                                0.4786286704993664680413,
+                                0.2369268850561890875143,
+                                0.2369268850561890875143};
+    const double        h    = (hi - lo) / n;
+    double              s    = 0.;
+    for (unsigned int k = 0; k < n; ++k)
+      for (unsigned int q = 0; q < 5; ++q)
+        s += 0.5 * h * w[q] * f(lo + h * (k + 0.5 + 0.5 * x[q]));
+    return s;
+  }
+
+  PrestretchedNeoHookeanTube::Parameters
+  tube_parameters(const double lambda_z)
+  {
+    PrestretchedNeoHookeanTube::Parameters p;
+    p.lambda_z = lambda_z;
+    return p;
+  }
+} // namespace
+
+// Requirement: the closed-form pressure p_i(a) and reduced axial force equal their defining
+// integrals G int (l_t^2 - l_r^2) dr / r and pi G int (2 l_z^2 - l_r^2 - l_t^2) r dr,
+// evaluated here by composite Gauss quadrature (error < 1e-15 at 64 panels) from the
+// kinematics r^2 = a^2 + (R0^2 - A0^2)/l_z; the pressure increases with a; a(p_i) inverts it.
+// Tolerance 1e-12 relative (round-off of the closed form's logarithms).
+TEST(PrestretchedTube, ClosedFormAgainstQuadrature)
+{
+  for (const double lz : {1., 1.7})
+    {
+      const auto                       prm = tube_parameters(lz);
+      const PrestretchedNeoHookeanTube tube(prm);
+      const double                     A0         = prm.A * std::sqrt(lz);
+      double                           p_previous = -1.;
+      for (const double a : {0.6, 0.65, 0.8, 1.2})
+        {
+          const double b  = std::sqrt(a * a + prm.B * prm.B - prm.A * prm.A);
+          const auto   lt = [&](const double r) {
+            return r / std::sqrt(A0 * A0 + lz * (r * r - a * a));
+          };
+          const auto   lr = [&](const double r) { return 1. / (lz * lt(r)); };
+          const double p =
+            prm.G * gauss_integral(
+                      [&](const double r) { return (lt(r) * lt(r) - lr(r) * lr(r)) / r; }, a, b);
+          const double F =
+            3.14159265358979323846 * prm.G *
+            gauss_integral(
+              [&](const double r) { return (2. * lz * lz - lr(r) * lr(r) - lt(r) * lt(r)) * r; },
+              a,
+              b);
+          EXPECT_NEAR(tube.pressure(a), p, 1e-12 * std::max(std::abs(p), 1e-3));
+          EXPECT_GT(tube.pressure(a), p_previous);
+          p_previous        = tube.pressure(a);
+          const double ainv = tube.inner_radius(p);
+          EXPECT_NEAR(ainv, a, 1e-13);
+          EXPECT_NEAR(tube.reduced_axial_force(p), F, 1e-12 * std::abs(F) + 1e-15);
+          // the stress boundary conditions and equilibrium, by differences of sigma_rr
+          const auto s_in = tube.cauchy_stress(prm.A, p), s_out = tube.cauchy_stress(prm.B, p);
+          EXPECT_NEAR(s_in.rr, -p, 1e-14);
+          EXPECT_NEAR(s_out.rr, 0., 1e-14);
+          const double R = 0.65, h = 1e-5;
+          const double r = tube.deformed_radius(R, a);
+          const double dr =
+            tube.deformed_radius(R + h, a) - tube.deformed_radius(R - h, a); // dr for 2h
+          const auto s = tube.cauchy_stress(R, p);
+          EXPECT_NEAR((tube.cauchy_stress(R + h, p).rr - tube.cauchy_stress(R - h, p).rr) / dr,
+                      (s.thth - s.rr) / r,
+                      1e-8);
+          // the total axial force by quadrature of sigma_zz over the deformed section
+          const double N = 2. * 3.14159265358979323846 *
+                           gauss_integral(
+                             [&](const double Rq) {
+                               // r dr = R dR (plane strain in the prestretched configuration)
+                               return tube.cauchy_stress(Rq, p).zz * Rq;
+                             },
+                             prm.A,
+                             prm.B,
+                             8);
+          EXPECT_NEAR(tube.axial_force(p), N, 1e-10 * std::abs(N) + 1e-15);
+        }
+    }
+}
+
+// Requirement: at p_i = 0 the tube is in its prestretched reference state (a = A, u = 0) and
+// the force holding the ends is N = F_red = G (l_z^2 - 1/l_z) pi (B^2 - A^2) (uniform axial
+// stress of the incompressible neo-Hookean in uniaxial stretch l_z). Round-off only.
+TEST(PrestretchedTube, NoPressure)
+{
+  const auto                       prm = tube_parameters(1.7);
+  const PrestretchedNeoHookeanTube tube(prm);
+  EXPECT_NEAR(tube.inner_radius(0.), prm.A, 1e-15);
+  EXPECT_NEAR(tube.radial_displacement(0.65, 0.), 0., 1e-15);
+  const double N = 0.1 * (1.7 * 1.7 - 1. / 1.7) * 3.14159265358979323846 * (0.49 - 0.36);
+  EXPECT_NEAR(tube.axial_force(0.), N, 1e-14);
+  EXPECT_NEAR(tube.reduced_axial_force(0.), N, 1e-14);
+  const auto s = tube.cauchy_stress(0.62, 0.);
+  EXPECT_NEAR(s.rr, 0., 1e-15);
+  EXPECT_NEAR(s.thth, 0., 1e-15);
+  EXPECT_NEAR(s.zz, 0.1 * (1.7 * 1.7 - 1. / 1.7), 1e-14);
+}
+
+// Requirement: for a small pressure and no prestretch the tube is the incompressible
+// plane-strain Lame solution u_r(R) = p A^2 B^2 / (2 G (B^2 - A^2) R). The nonlinearity is
+// O(p/G) = 1e-5 relative; tolerance 1e-4.
+TEST(PrestretchedTube, SmallPressureIsLame)
+{
+  const auto                       prm = tube_parameters(1.);
+  const PrestretchedNeoHookeanTube tube(prm);
+  const double                     p = 1e-6;
+  for (const double R : {0.6, 0.65, 0.7})
+    {
+      const double lame = p * 0.36 * 0.49 / (2. * 0.1 * 0.13 * R);
+      EXPECT_NEAR(tube.radial_displacement(R, p) / lame, 1., 1e-4) << R;
+    }
+}
+
+// Requirement: the pressure relation is the stationarity of the potential energy: with
+// E(a) = 2 pi int W R0 dR0 the strain energy per unit unloaded length (W = G/2 (I1 - 3),
+// computed here by quadrature from the stretches), dE/da = p_i(a) d(pi a^2)/da l_z (the work
+// of the pressure on the lumen per unit unloaded length). Central differences in a with
+// h = 1e-5: truncation ~h^2 = 1e-10 relative; tolerance 1e-8.
+TEST(PrestretchedTube, PressureIsEnergyGradient)
+{
+  for (const double lz : {1., 1.7})
+    {
+      const auto                       prm = tube_parameters(lz);
+      const PrestretchedNeoHookeanTube tube(prm);
+      const double                     A0 = prm.A * std::sqrt(lz), B0 = prm.B * std::sqrt(lz);
+      const auto                       E = [&](const double a) {
+        return 2. * 3.14159265358979323846 *
+               gauss_integral(
+                 [&](const double R0) {
+                   const double r = std::sqrt(a * a + (R0 * R0 - A0 * A0) / lz);
+                   const double lt = r / R0, lr = 1. / (lz * lt);
+                   return 0.5 * prm.G * (lt * lt + lr * lr + lz * lz - 3.) * R0;
+                 },
+                 A0,
+                 B0);
+      };
+      for (const double a : {0.62, 0.7, 0.9})
+        {
+          const double h    = 1e-5;
+          const double dEda = (E(a + h) - E(a - h)) / (2. * h);
+          const double work = tube.pressure(a) * 2. * 3.14159265358979323846 * a * lz;
+          EXPECT_NEAR(dEda / work, 1., 1e-8) << lz << " " << a;
+        }
+    }
+}
