@@ -28,6 +28,7 @@ add_library(thrombosim_lib
   source/assembly/wall_cell.cc
   source/problems/analytic.cc
   source/problems/material_point.cc
+  source/problems/vessel_mesh.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
 )
@@ -69,7 +70,8 @@ thrombosim_test(test_point tests/unit/test_point.cc)
 thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
 thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
 # The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
-thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc)
+thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
+  tests/unit/test_vessel_mesh.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
