@@ -19,6 +19,7 @@
 #include <thrombosim/assembly/wall_cell.h>
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/materials/decoupled_neo_hookean.h>
+#include <thrombosim/problems/analytic.h>
 
 #include <gtest/gtest.h>
 
@@ -528,5 +529,169 @@ TEST(WallCell, TubeDoesNotLock)
       EXPECT_LT(std::abs(e3[1] - e3[0]), 1e-2 * e3[0]);
       // in proportion to K/G until it saturates (the error of a locked element is < 100 %)
       EXPECT_GT(e1[1], std::min(50. * e1[0], 0.5));
+    }
+}
+
+namespace
+{
+  /** u_r at the inner surface and the axial reaction on the end z = L of the tube below. */
+  struct TubeResult
+  {
+    double       u_inner;
+    double       axial_reaction;
+    unsigned int newton_iterations;
+  };
+
+  /**
+   * The finite-strain version of the tube above: prestretch lambda_z, K/G = 1e4, the pressure
+   * p on the deformed inner surface (a follower load: int p N_i 2 pi (A + u_r) dZ, u_z = 0 on
+   * both ends and, by symmetry, everywhere), Newton with the kernel's tangent in 4 load steps.
+   */
+  TubeResult
+  nonlinear_tube(const unsigned int degree,
+                 const unsigned int n_r,
+                 const double       lambda_z,
+                 const double       p_final)
+  {
+    const double     A = 0.6, B = 0.7, L = 0.05;
+    Triangulation<2> tria;
+    GridGenerator::subdivided_hyper_rectangle(
+      tria, {n_r, 1}, Point<2>(A, 0.), Point<2>(B, L), true);
+    const FESystem<2> fe(FE_Q<2>(degree), 2);
+    DoFHandler<2>     dh(tria);
+    dh.distribute_dofs(fe);
+    const unsigned int        N = dh.n_dofs(), n = fe.n_dofs_per_cell();
+    const WallCell<2>         kernel(wall_law(1000., lambda_z, 1),
+                             thrombosim::assembly::default_dilatation_space(degree));
+    FEValues<2>               fv(fe,
+                   QGauss<2>(degree + 1),
+                   update_values | update_gradients | update_quadrature_points | update_JxW_values);
+    FEFaceValues<2>           ffv(fe, QGauss<1>(degree + 1), update_values | update_JxW_values);
+    std::vector<unsigned int> local(n);
+    std::iota(local.begin(), local.end(), 0u);
+    std::vector<types::global_dof_index> dofs(n), face_dofs(fe.n_dofs_per_face());
+    std::vector<bool>                    fixed(N, false), top_z(N, false);
+    for (const auto &cell : dh.active_cell_iterators())
+      for (const unsigned int face : cell->face_indices())
+        if (cell->face(face)->at_boundary() && cell->face(face)->boundary_id() >= 2)
+          {
+            cell->face(face)->get_dof_indices(face_dofs);
+            for (unsigned int k = 0; k < face_dofs.size(); ++k)
+              if (fe.face_system_to_component_index(k).first == 1)
+                {
+                  fixed[face_dofs[k]] = true;
+                  if (cell->face(face)->boundary_id() == 3)
+                    top_z[face_dofs[k]] = true;
+                }
+          }
+
+    Vector<double>  u(N), residual(N), du(N);
+    TubeResult      out{0., 0., 0};
+    WallCellData<2> data;
+    WallCellResult  r;
+    for (unsigned int step = 1; step <= 4; ++step)
+      {
+        const double p = p_final * step / 4.;
+        for (unsigned int it = 0; it < 30; ++it)
+          {
+            FullMatrix<double> K(N, N);
+            residual        = 0.;
+            double reaction = 0.;
+            for (const auto &cell : dh.active_cell_iterators())
+              {
+                fv.reinit(cell);
+                cell->get_dof_indices(dofs);
+                std::vector<double> ul(n);
+                for (unsigned int i = 0; i < n; ++i)
+                  ul[i] = u(dofs[i]);
+                thrombosim::assembly::fill_wall_cell_data(fv, local, ul, true, data);
+                kernel.evaluate(data, r, true);
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    residual(dofs[i]) += r.residual(i);
+                    if (top_z[dofs[i]])
+                      reaction += r.residual(i);
+                    for (unsigned int j = 0; j < n; ++j)
+                      K(dofs[i], dofs[j]) += r.tangent(i, j);
+                  }
+                for (const unsigned int face : cell->face_indices())
+                  if (cell->face(face)->at_boundary() && cell->face(face)->boundary_id() == 0)
+                    {
+                      // -p (2 pi r) on the deformed surface: r = A + u_r, dz = dZ
+                      ffv.reinit(cell, face);
+                      for (unsigned int q = 0; q < ffv.n_quadrature_points; ++q)
+                        {
+                          double u_r = 0.;
+                          for (unsigned int j = 0; j < n; ++j)
+                            if (fe.system_to_component_index(j).first == 0)
+                              u_r += ul[j] * ffv.shape_value(j, q);
+                          for (unsigned int i = 0; i < n; ++i)
+                            if (fe.system_to_component_index(i).first == 0)
+                              {
+                                const double Ni = ffv.shape_value(i, q);
+                                residual(dofs[i]) -=
+                                  p * Ni * 2. * numbers::PI * (A + u_r) * ffv.JxW(q);
+                                for (unsigned int j = 0; j < n; ++j)
+                                  if (fe.system_to_component_index(j).first == 0)
+                                    K(dofs[i], dofs[j]) -= p * Ni * ffv.shape_value(j, q) * 2. *
+                                                           numbers::PI * ffv.JxW(q);
+                              }
+                        }
+                    }
+              }
+            out.axial_reaction = reaction;
+            for (unsigned int d = 0; d < N; ++d)
+              if (fixed[d])
+                {
+                  for (unsigned int k = 0; k < N; ++k)
+                    K(d, k) = K(k, d) = 0.;
+                  K(d, d)     = 1.;
+                  residual(d) = 0.;
+                }
+            K.gauss_jordan();
+            K.vmult(du, residual);
+            u.add(-1., du);
+            ++out.newton_iterations;
+            if (du.linfty_norm() < 1e-13)
+              break;
+          }
+      }
+    for (const auto &cell : dh.active_cell_iterators())
+      for (const unsigned int v : cell->vertex_indices())
+        if (cell->vertex(v).distance(Point<2>(A, 0.)) < 1e-12)
+          out.u_inner = u(cell->vertex_dof_index(v, 0));
+    return out;
+  }
+} // namespace
+
+// Requirement (law + kernel + closed form together): the prestretched (lambda_z = 1.7) nearly
+// incompressible (K/G = 1e4) tube under the venous pressure p_b = 1.333e-3 MPa and under
+// 5e-3 MPa (finite deformations: u_r(A)/A = 4.7 % and 25 %; the limit pressure is 9.07e-3)
+// matches the incompressible closed form (problems::PrestretchedNeoHookeanTube) on 2 Q2/P1
+// cells through the wall: u_r(A) and the axial reaction on the fixed end within 0.5 % (the
+// compressibility error is O(G/K) = 1e-4, the discretisation error of the 1/r field on 2 cells
+// below that). Without pressure the compressible tube is not exactly at rest in its reference
+// configuration (there sigma_rr = G (1/lambda_z - I1/3) != 0 at J = 1) and moves by O(G/K):
+// |u_r(A)| < 1e-4 A. Newton with the kernel's tangent converges quadratically: <= 8
+// iterations per load step.
+TEST(WallCell, PrestretchedTubeMatchesClosedForm)
+{
+  thrombosim::problems::PrestretchedNeoHookeanTube::Parameters prm;
+  const thrombosim::problems::PrestretchedNeoHookeanTube       tube(prm);
+  for (const double p : {0., 1.333e-3, 5e-3})
+    {
+      const TubeResult fe = nonlinear_tube(2, 2, 1.7, p);
+      const double     u  = tube.radial_displacement(0.6, p);
+      const double     F  = tube.axial_force(p);
+      std::cout << "  prestretched tube, p = " << p << ": u_r(A) FE " << fe.u_inner
+                << " closed form " << u << "; axial force FE " << fe.axial_reaction
+                << " closed form " << F << "; " << fe.newton_iterations
+                << " Newton iterations in 4 load steps" << std::endl;
+      if (p > 0.)
+        EXPECT_NEAR(fe.u_inner / u, 1., 5e-3);
+      else
+        EXPECT_NEAR(fe.u_inner, 0., 1e-4 * 0.6);
+      EXPECT_NEAR(fe.axial_reaction / F, 1., 5e-3);
+      EXPECT_LE(fe.newton_iterations, 4u * 8u);
     }
 }

@@ -472,10 +472,12 @@ namespace thrombosim::problems
    *       = G [ln(R0^2) / (2 lambda_z) - ln(r) / lambda_z - c / (2 lambda_z^2 r^2)]_a^b,
    *
    * with R0^2 = lambda_z r^2 - c, c = lambda_z a^2 - A0^2 (closed form; the tests check it by
-   * Gauss quadrature and by differentiating the strain energy). p_i(a) increases strictly,
-   * and a(p_i) is found by bisection to round-off. sigma_zz = sigma_rr + G (lambda_z^2 -
-   * lambda_r^2). The axial force on a cross-section (the reaction at the fixed wall ends of a
-   * tube whose pressure acts on the lateral surface only) is
+   * Gauss quadrature and by differentiating the strain energy). p_i(a) increases strictly
+   * toward the limit pressure G ln(B/A) / lambda_z as a -> infinity (the inflation instability
+   * of a neo-Hookean tube; 9.07e-3 MPa for the defaults), and a(p_i) is found by bisection to
+   * round-off. Defaults at the venous p_b = 1.333e-3 MPa: a = 0.62821 mm, N = 0.095583 N. sigma_zz
+   * = sigma_rr + G (lambda_z^2 - lambda_r^2). The axial force on a cross-section (the reaction at
+   * the fixed wall ends of a tube whose pressure acts on the lateral surface only) is
    *
    *   N = 2 pi int_a^b sigma_zz r dr = F_red + pi a^2 p_i,
    *   F_red = pi G int_a^b (2 lambda_z^2 - lambda_r^2 - lambda_theta^2) r dr
@@ -508,7 +510,8 @@ namespace thrombosim::problems
 
     /**
      * The deformed inner radius a (mm) under the internal pressure @p p_i (MPa), to round-off.
-     * Throws std::invalid_argument if no radius 1e-12 A < a < 1e6 B carries it.
+     * Throws std::invalid_argument if no radius 1e-12 A < a < 1e6 B carries it (at and above
+     * the limit pressure G ln(B/A) / lambda_z).
      */
     double
     inner_radius(const double p_i) const;
