@@ -30,9 +30,11 @@
  * quadrature sum with the caller's weights (JxW, times 2 pi R in axisymmetry, so that the
  * projection is the 2 pi R-weighted one). The spaces:
  *
- *  - DilatationSpace::linear: P1 discontinuous in the reference coordinates ((r, z) in
- *    axisymmetry), dim + 1 functions. With Q2 displacements this is the Q2/P1-disc pair of
- *    step-44, inf-sup stable (Boffi, Brezzi, Fortin, Mixed FE Methods (2013), section 8.6.3):
+ *  - DilatationSpace::linear: P1 discontinuous in the physical coordinates of the reference
+ *    configuration ((r, z) in axisymmetry; like FE_DGP, not mapped from the unit cell),
+ *    dim + 1 functions. With Q2 displacements this is the Q2/P1-disc pair of step-44,
+ *    inf-sup stable and second order also on distorted cells because P1 is not mapped
+ *    (Boffi, Brezzi, Fortin, Mixed FE Methods and Applications (2013), section 8.6.3):
  *    the constraint count per cell (dim + 1) is small against the dim * 3^dim displacement
  *    dofs, and the pressure converges at second order.
  *  - DilatationSpace::constant: P0, the mean-dilatation element, with Q1 displacements
@@ -49,7 +51,8 @@
  * (F_thetatheta = 1 + u_r / R; G_j has the hoop entry N_j / R for an r-dof). The residual is
  * the internal force r_i = dPi/du_i (positive sign); the assembler, which stores -r in its
  * right-hand side, subtracts it, and adds K_ij = dr_i/du_j to its matrix. Units: MPa for
- * stresses; r in N (3D) or N per radian times 2 pi (axisymmetric, with 2 pi R in the weights).
+ * stresses; r in N (in axisymmetry the force over the whole circumference, since the weights
+ * carry 2 pi R).
  * The kernel knows nothing of DoFHandlers or FESystems: the caller maps its displacement dofs
  * to the kernel's 0..n-1 (fill_wall_cell_data does it from an FEValues object).
  */
