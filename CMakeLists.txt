@@ -27,6 +27,7 @@ add_library(thrombosim_lib
   source/assembly/discretisation.cc
   source/assembly/boundary_conditions.cc
   source/assembly/mixture_assembler.cc
+  source/assembly/wall_cell.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/material_parameters.cc
@@ -40,6 +41,7 @@ add_library(thrombosim_lib
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
   source/problems/material_point.cc
+  source/problems/vessel_mesh.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(thrombosim_lib)
@@ -78,6 +80,9 @@ thrombosim_test(test_cli tests/regression/test_cli.cc)
 thrombosim_test(test_point tests/unit/test_point.cc)
 thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
 thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
+# The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
+thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
+  tests/unit/test_vessel_mesh.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
