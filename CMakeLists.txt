@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.13)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 deal_ii_initialize_cached_variables()
 
-project(thrombosim CXX)
+project(thrombosim VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +38,7 @@ target_compile_options(thrombosim_lib PRIVATE -Wall)
 add_executable(thrombosim app/main.cc)
 target_link_libraries(thrombosim thrombosim_lib)
 deal_ii_setup_target(thrombosim)
+target_compile_definitions(thrombosim PRIVATE THROMBOSIM_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 find_package(GTest REQUIRED)

@@ -5,11 +5,14 @@
  *   thrombosim check FILE.prm [--set ...]
  *   thrombosim point FILE.prm [-o DIR] [--set ...]
  *   thrombosim parameters [--markdown]
+ *   thrombosim --help | -h | --version
  */
 
+#include <deal.II/base/config.h>
 #include <deal.II/base/mpi.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
 #include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
@@ -22,7 +25,12 @@ namespace
                       "  thrombosim run FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim point FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
-                      "  thrombosim parameters [--markdown]\n";
+                      "  thrombosim parameters [--markdown]\n"
+                      "  thrombosim --help | -h | --version\n";
+
+#ifndef THROMBOSIM_VERSION
+#  define THROMBOSIM_VERSION "unknown"
+#endif
 
   int
   fail(const std::string &what, const int code = 1)
@@ -57,11 +65,30 @@ main(int argc, char **argv)
       return 2;
     }
   const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help")
+    {
+      if (root)
+        std::cout << usage;
+      return 0;
+    }
+  if (command == "--version")
+    {
+      if (root)
+        std::cout << "thrombosim " << THROMBOSIM_VERSION << " (deal.II " << DEAL_II_PACKAGE_VERSION
+                  << ")" << std::endl;
+      return 0;
+    }
   try
     {
       if (command == "parameters")
         {
-          const bool md = argc > 2 && std::strcmp(argv[2], "--markdown") == 0;
+          bool md = false;
+          for (int i = 2; i < argc; ++i)
+            if (std::strcmp(argv[i], "--markdown") == 0)
+              md = true;
+            else
+              throw thrombosim::InputError(std::string("parameters: unknown argument '") + argv[i] +
+                                           "' (allowed: --markdown)");
           if (root)
             std::cout << thrombosim::parameter_reference(md);
           return 0;
@@ -76,10 +103,27 @@ main(int argc, char **argv)
       for (int i = 2; i < argc; ++i)
         {
           const std::string a = argv[i];
-          if ((a == "-o" || a == "--output") && i + 1 < argc)
-            options.output_directory = argv[++i];
-          else if (a == "--set" && i + 1 < argc)
-            options.overrides.emplace_back(argv[++i]);
+          if (a == "-o" || a == "--output")
+            {
+              if (i + 1 >= argc || argv[i + 1][0] == '\0' || argv[i + 1][0] == '-')
+                throw thrombosim::InputError(a + " needs a directory (-o DIR)");
+              options.output_directory = argv[++i];
+            }
+          else if (a == "--set")
+            {
+              if (i + 1 >= argc)
+                throw thrombosim::InputError("--set needs \"Section/Name=value\"");
+              const std::string o = argv[++i];
+              // The library takes an empty Output/Directory as "write no files" (tests); on
+              // the command line it would run and leave nothing behind.
+              const auto eq = o.find('=');
+              if (eq != std::string::npos &&
+                  thrombosim::trim(o.substr(0, eq)) == "Output/Directory" &&
+                  thrombosim::trim(o.substr(eq + 1)).empty())
+                throw thrombosim::InputError(
+                  "--set 'Output/Directory=': the output directory must not be empty");
+              options.overrides.push_back(o);
+            }
           else if (!a.empty() && a[0] == '-')
             throw thrombosim::InputError("unknown option '" + a +
                                          "' (thrombosim without arguments prints the usage)");

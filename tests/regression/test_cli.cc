@@ -475,3 +475,53 @@ end
   EXPECT_NEAR(iterative.probes.at(last, "top_uz") / direct.probes.at(last, "top_uz"), 1., 1e-8);
   EXPECT_NEAR(iterative.probes.at(last, "bottom_p") / direct.probes.at(last, "bottom_p"), 1., 1e-8);
 }
+
+// ---- Issue 9: the input side. Each test fails on e03b3f3. ----
+
+namespace
+{
+  /** The run_cli() of a case that might crash or hang on bad input: 120 s at most. */
+  Result
+  run_cli_limited(const std::string &args, const fs::path &dir, const std::string &prefix = "")
+  {
+    return run_cli(args, dir, prefix + "timeout -s KILL 120 ");
+  }
+
+  /** A one-line error and exit status 1 (bad input), naming every word given. */
+  void
+  expect_input_error(const Result &r, const std::vector<std::string> &words)
+  {
+    EXPECT_EQ(r.status, 1) << r.err;
+    expect_one_clear_error(r, words);
+  }
+
+  /** The material point of examples/point (fibrin lysis under strip biaxial stretch). */
+  std::string
+  point_case()
+  {
+    return source_dir() + "/examples/point/strip_biaxial.prm";
+  }
+} // namespace
+
+// Requirement: --help, -h and --version print the usage or the version and exit 0; -o without
+// a value says that it needs a directory; `parameters` refuses an argument it does not know.
+TEST(CommandLine, HelpVersionAndMisusedOptions)
+{
+  const fs::path d = scratch("help");
+  for (const std::string a : {"--help", "-h"})
+    {
+      const Result r = run_cli(a, d);
+      EXPECT_EQ(r.status, 0) << a << ": " << r.err;
+      EXPECT_NE(read_text((d / "stdout.txt").string()).find("usage:"), std::string::npos) << a;
+    }
+  const Result v = run_cli("--version", d);
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(read_text((d / "stdout.txt").string()).rfind("thrombosim ", 0), 0u);
+  write(d / "case.prm", small_case);
+  const std::string prm = (d / "case.prm").string();
+  expect_input_error(run_cli("run " + prm + " -o", d), {"-o needs a directory"});
+  expect_input_error(run_cli("point " + prm + " -o", d), {"-o needs a directory"});
+  expect_input_error(run_cli("parameters --bogus", d), {"--bogus", "--markdown"});
+  expect_input_error(run_cli("run " + prm + " --set \"Output/Directory=\"", d),
+                     {"Output/Directory", "must not be empty"});
+}
