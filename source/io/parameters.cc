@@ -1,12 +1,16 @@
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/types.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/parameters.h>
 
+#include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace thrombosim
@@ -22,6 +26,62 @@ namespace thrombosim
   {
     const double inf = Double::max_double_value;
 
+    /**
+     * The largest modulus, stress or transport coefficient accepted [MPa, mm^4/(N s),
+     * mm^2/s]: 1e12 MPa is a thousand times diamond's shear modulus, and a product of two such
+     * values (the tangent times a length scale squared) still fits a double.
+     */
+    const double max_coefficient = 1e12;
+    /**
+     * The smallest shear modulus [MPa]: with mu -> 0 the deviatoric stiffness vanishes and the
+     * linear system is singular (1e-400 reads as 0).
+     */
+    const double min_shear_modulus = 1e-12;
+
+    /** The largest boundary id: numbers::internal_face_boundary_id is reserved by deal.II. */
+    const unsigned long max_boundary_id = dealii::numbers::internal_face_boundary_id - 1ul;
+    /** The largest material id: numbers::invalid_material_id is reserved by deal.II. */
+    const unsigned long max_material_id = dealii::numbers::invalid_material_id - 1ul;
+
+    /**
+     * One id: decimal digits only (no sign, point or exponent), at most @p max. InputError
+     * naming @p where otherwise.
+     */
+    unsigned int
+    parse_id(const std::string &word, const std::string &where, const unsigned long max)
+    {
+      const std::string w  = trim(word);
+      bool              ok = !w.empty() && w.size() <= 10;
+      for (const char c : w)
+        ok = ok && std::isdigit(static_cast<unsigned char>(c));
+      if (ok)
+        ok = std::stoul(w) <= max;
+      if (!ok)
+        throw InputError(where + ": '" + w + "' is not an id (allowed: an integer 0 to " +
+                         std::to_string(max) + ")");
+      return static_cast<unsigned int>(std::stoul(w));
+    }
+
+    /** Ids separated by commas or blanks, each as parse_id(), none twice. */
+    std::vector<unsigned int>
+    parse_id_list(const std::string &text, const std::string &where, const unsigned long max)
+    {
+      std::string t = text;
+      for (char &c : t)
+        if (c == ',')
+          c = ' ';
+      std::vector<unsigned int> out;
+      for (const std::string &w : words(t))
+        {
+          const unsigned int id = parse_id(w, where, max);
+          for (const unsigned int other : out)
+            if (other == id)
+              throw InputError(where + ": id " + w + " is listed twice");
+          out.push_back(id);
+        }
+      return out;
+    }
+
     /** "id component value [curve]" entries separated by ';'. */
     std::vector<BoundaryEntry>
     parse_entries(const std::string &text, const std::string &name, const bool with_component)
@@ -36,11 +96,8 @@ namespace thrombosim
                              (with_component ? "id component value [curve]" : "id value [curve]") +
                              "'");
           BoundaryEntry e;
-          const auto    id = parse_numbers(w[0], "Boundary conditions/" + name + " boundary id");
-          if (id[0] < 0 || id[0] != static_cast<unsigned int>(id[0]))
-            throw InputError("Boundary conditions/" + name + ": boundary id '" + w[0] +
-                             "' must be a non-negative integer");
-          e.boundary_id = static_cast<unsigned int>(id[0]);
+          e.boundary_id =
+            parse_id(w[0], "Boundary conditions/" + name + ": boundary id", max_boundary_id);
           if (with_component)
             e.component = w[1];
           e.value = parse_numbers(w[n - 1], "Boundary conditions/" + name + " value")[0];
@@ -131,8 +188,8 @@ namespace thrombosim
             "File",
             "",
             Anything(),
-            "Gmsh .msh file (Type = gmsh); physical tags "
-            "become boundary and material ids.");
+            "Gmsh .msh file (Type = gmsh); physical tags become boundary and material ids. A "
+            "relative path is relative to the folder of the parameter file.");
     declare(prm, "Box size", "1, 1, 1", Anything(), "Box edge lengths in x, y(, z) [mm].");
     declare(prm, "Box subdivisions", "1, 1, 4", Anything(), "Cells per box edge.");
     declare(prm, "Inner radius", "0", Double(0, inf), "Annulus inner radius [mm].");
@@ -187,18 +244,23 @@ namespace thrombosim
       {
         enter(prm, name);
         declare(prm, "Molar mass", "80", Double(0, inf), "M [kDa = ug/nmol] (Table 1: 80).");
-        declare(prm, "d0", "0", Double(0, inf), "d0 of d = d0 I + d1 J^-2 b [mm^2/s] (eq. 17).");
-        declare(prm, "d1", "0", Double(0, inf), "d1 [mm^2/s] (eq. 17).");
+        declare(prm,
+                "d0",
+                "0",
+                Double(0, max_coefficient),
+                "d0 of d = d0 I + d1 J^-2 b [mm^2/s], at most 1e12 (eq. 17).");
+        declare(prm, "d1", "0", Double(0, max_coefficient), "d1 [mm^2/s], at most 1e12 (eq. 17).");
         declare(prm,
                 "Diffusivity law",
                 "J^-2 b",
                 Selection("J^-2 b|isochoric"),
                 "d = d0 I + d1 J^-2 b (eq. 17 as printed) or d0 I + d1 J^-2/3 b.");
-        declare(prm,
-                "Free diffusivity",
-                "0",
-                Double(0, inf),
-                "d_free [mm^2/s]; 0 means d0 + d1, the reference-state value (MODEL.md 2).");
+        declare(
+          prm,
+          "Free diffusivity",
+          "0",
+          Double(0, max_coefficient),
+          "d_free [mm^2/s], at most 1e12; 0 means d0 + d1, the reference-state value (MODEL.md 2).");
         declare(prm, "Initial concentration", "0", Double(0, inf), "c at t = 0 [nmol/mm^3].");
         declare(prm,
                 "Initial concentration by region",
@@ -222,21 +284,30 @@ namespace thrombosim
             Double(0, 0.999),
             "phi_r0^s, referential solid volume fraction [-] (Table 1: 0.2).");
     enter(prm, "Ground substance");
-    declare(prm, "mu", "0.0038", Double(0, inf), "Shear modulus mu [MPa] (Table 1).");
-    declare(prm, "lambda", "0.058", Double(0, inf), "Lame parameter lambda [MPa] (Table 1).");
+    declare(prm,
+            "mu",
+            "0.0038",
+            Double(min_shear_modulus, max_coefficient),
+            "Shear modulus mu [MPa], 1e-12 to 1e12 (Table 1).");
+    declare(prm,
+            "lambda",
+            "0.058",
+            Double(0, max_coefficient),
+            "Lame parameter lambda [MPa], 0 to 1e12 (Table 1).");
     leave(prm);
     enter(prm, "Solid region");
     declare(prm,
             "mu",
             "0.1",
-            Double(0, inf),
-            "Shear modulus of the solid-only regions [MPa] (Table 1 wall: 0.1).");
-    declare(prm,
-            "lambda",
-            "0.4",
-            Double(0, inf),
-            "Lame parameter of the solid-only regions [MPa] (compressible neo-Hookean; the "
-            "paper's nearly incompressible wall needs the locking-free wall of a later issue).");
+            Double(min_shear_modulus, max_coefficient),
+            "Shear modulus of the solid-only regions [MPa], 1e-12 to 1e12 (Table 1 wall: 0.1).");
+    declare(
+      prm,
+      "lambda",
+      "0.4",
+      Double(0, max_coefficient),
+      "Lame parameter of the solid-only regions [MPa], 0 to 1e12 (compressible neo-Hookean; the "
+      "paper's nearly incompressible wall needs the locking-free wall of a later issue).");
     leave(prm);
     enter(prm, "Permeability");
     declare(prm,
@@ -245,8 +316,13 @@ namespace thrombosim
             Selection("J^-2 b|isochoric"),
             "Spatial permeability k = p0 I + p1 J^-2 b (eq. 16 as printed) or the "
             "isochoric alternative k = p0 I + p1 J^-2/3 b (MODEL.md section 5).");
-    declare(prm, "p0", "0", Double(0, inf), "p0 [mm^4/(N s)] (Table 1: 0).");
-    declare(prm, "p1", "0.91", Double(0, inf), "p1 [mm^4/(N s)] (Table 1: 0.91).");
+    declare(
+      prm, "p0", "0", Double(0, max_coefficient), "p0 [mm^4/(N s)], at most 1e12 (Table 1: 0).");
+    declare(prm,
+            "p1",
+            "0.91",
+            Double(0, max_coefficient),
+            "p1 [mm^4/(N s)], at most 1e12 (Table 1: 0.91).");
     leave(prm);
     leave(prm);
 
@@ -301,12 +377,13 @@ namespace thrombosim
             "0",
             Double(0, inf),
             "c^fb used without a fibroblast solute [nmol/mm^3] (Table 1 wall: 1e-8).");
-    declare(prm,
-            "Active stress",
-            "0",
-            Double(0, inf),
-            "Platelet tension T^a, sigma^a = T^a b [MPa] (Table 1: 1.6e-4; 0 in the sensitivity "
-            "study).");
+    declare(
+      prm,
+      "Active stress",
+      "0",
+      Double(0, max_coefficient),
+      "Platelet tension T^a, sigma^a = T^a b [MPa], at most 1e12 (Table 1: 1.6e-4; 0 in the sensitivity "
+      "study).");
     declare(
       prm, "Active stress curve", "", Anything(), "Load curve scaling T^a (empty: constant).");
     for (const bool fibrin : {true, false})
@@ -316,8 +393,9 @@ namespace thrombosim
         declare(prm,
                 "k1",
                 fibrin ? "0.01" : "1.031",
-                Double(0, inf),
-                "k1^" + m + " of eq. 10 [MPa] (Table 1: " + (fibrin ? "0.01" : "1.031") + ").");
+                Double(0, max_coefficient),
+                "k1^" + m +
+                  " of eq. 10 [MPa], at most 1e12 (Table 1: " + (fibrin ? "0.01" : "1.031") + ").");
         declare(prm,
                 "k2",
                 fibrin ? "0" : "6.559",
@@ -394,8 +472,9 @@ namespace thrombosim
             "Output file",
             "point.csv",
             Anything(),
-            "CSV of the material-point driver, in the output directory; per-direction tables "
-            "go beside it.");
+            "CSV of the material-point driver: a relative path is in the output directory, an "
+            "absolute one is used as it is; its folder is created. Per-direction tables go "
+            "beside it.");
     leave(prm);
 
     enter(prm, "Time");
@@ -478,8 +557,10 @@ namespace thrombosim
             "Fluid pressure",
             "",
             Anything(),
-            "Prescribed effective fluid pressure p-tilde 'id value [curve]; ...' [MPa]; "
-            "0 = free draining.");
+            "Prescribed fluid pressure p of a bath 'id value [curve]; ...' [MPa] (gauge, not "
+            "p-tilde): the boundary's p-tilde is set to p - R theta Phi sum c*, c* the "
+            "boundary's prescribed (or held) concentrations (MODEL.md section 7); 0 = free "
+            "draining.");
     declare(prm,
             "Concentration",
             "",
@@ -501,7 +582,11 @@ namespace thrombosim
     leave(prm);
 
     enter(prm, "Output");
-    declare(prm, "Directory", "output", Anything(), "Output folder (created).");
+    declare(prm,
+            "Directory",
+            "output",
+            Anything(),
+            "Output folder (created; not empty); -o DIR on the command line replaces it.");
     declare(prm, "VTU", "true", Bool(), "Write the PVD/VTU time series.");
     declare(prm,
             "VTU every",
@@ -514,7 +599,7 @@ namespace thrombosim
             "",
             Anything(),
             "Named points 'name: x y z; ...' [mm] (axisymmetric: r z) whose u, p-tilde "
-            "and J go to probes.csv.");
+            "and J go to probes.csv; a name is letters, digits, '_' and '-', each name once.");
     declare(prm,
             "Boundary reports",
             "",
@@ -560,13 +645,12 @@ namespace thrombosim
         if (colon == std::string::npos)
           throw InputError("Mesh/Region boxes: entry '" + entry +
                            "' must read 'id: xmin xmax ymin ymax [zmin zmax]'");
-        const auto id = parse_numbers(entry.substr(0, colon), "Mesh/Region boxes id");
-        const auto v  = parse_numbers(entry.substr(colon + 1), "Mesh/Region boxes");
-        if (id.size() != 1 || id[0] < 0 || id[0] > 255 || (v.size() != 4 && v.size() != 6))
+        Parameters::Mesh::RegionBox box;
+        box.id       = parse_id(entry.substr(0, colon), "Mesh/Region boxes: material id", 255);
+        const auto v = parse_numbers(entry.substr(colon + 1), "Mesh/Region boxes");
+        if (v.size() != 4 && v.size() != 6)
           throw InputError("Mesh/Region boxes: entry '" + entry +
                            "' needs an id 0..255 and 4 (2D) or 6 (3D) bounds");
-        Parameters::Mesh::RegionBox box;
-        box.id = static_cast<unsigned int>(id[0]);
         for (unsigned int d = 0; d < v.size() / 2; ++d)
           {
             box.lo[d] = v[2 * d];
@@ -574,8 +658,8 @@ namespace thrombosim
           }
         p.mesh.region_boxes.push_back(box);
       }
-    for (const double id : parse_numbers(prm.get("Solid regions"), "Mesh/Solid regions"))
-      p.mesh.solid_regions.push_back(static_cast<unsigned int>(id));
+    p.mesh.solid_regions =
+      parse_id_list(prm.get("Solid regions"), "Mesh/Solid regions: material id", max_material_id);
     p.mesh.interface_id = prm.get_integer("Interface id");
     prm.leave_subsection();
 
@@ -604,17 +688,22 @@ namespace thrombosim
         sol.initial = prm.get_double("Initial concentration");
         for (const std::string &entry : split(prm.get("Initial concentration by region"), ';'))
           {
-            const auto v =
-              parse_numbers(entry, "Solutes/" + name + "/Initial concentration by region");
-            if (v.size() != 2 || v[0] < 0 || v[0] > 255 || v[1] < 0)
-              throw InputError("Solutes/" + name + "/Initial concentration by region: entry '" +
-                               entry + "' must read 'id value' with id 0..255 and value >= 0");
-            sol.initial_by_region.emplace_back(static_cast<unsigned int>(v[0]), v[1]);
+            const std::string where = "Solutes/" + name + "/Initial concentration by region";
+            const std::vector<std::string> w = words(entry);
+            const std::vector<double>      v =
+              w.size() == 2 ? parse_numbers(w[1], where) : std::vector<double>();
+            if (v.size() != 1 || v[0] < 0)
+              throw InputError(where + ": entry '" + entry +
+                               "' must read 'id value' with id 0..255 and value >= 0");
+            sol.initial_by_region.emplace_back(parse_id(w[0], where + ": material id", 255), v[0]);
           }
         sol.held_fixed = prm.get_bool("Held fixed");
         prm.leave_subsection();
         if (!(sol.d_free > 0.) && !sol.held_fixed)
-          throw InputError("Solutes/" + name + ": d0 + d1 (or Free diffusivity) must be positive");
+          throw InputError("Solutes/" + name +
+                           ": d0 + d1 (or Free diffusivity) must be positive, or Held fixed "
+                           "true (each name in Solutes/Names needs its subsection 'Solutes/" +
+                           name + "' to set them)");
         if (!(sol.d_free > 0.))
           sol.d_free = 1.;
         p.solutes.list.push_back(sol);
@@ -789,13 +878,23 @@ namespace thrombosim
         if (x.size() != p.dim() || pp.name.empty())
           throw InputError("Output/Probes: entry '" + entry + "' needs a name and " +
                            std::to_string(p.dim()) + " coordinates");
+        // The name heads CSV columns (probes.csv) and file names (probe_<name>_fibrin.csv):
+        // no separator, quote, blank or path character.
+        for (const char c : pp.name)
+          if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
+            throw InputError("Output/Probes: name '" + pp.name +
+                             "' may contain only letters, digits, '_' and '-'");
+        for (const ProbePoint &other : p.output.probes)
+          if (other.name == pp.name)
+            throw InputError("Output/Probes: two probes are named '" + pp.name + "'");
         for (unsigned int d = 0; d < x.size(); ++d)
           pp.x[d] = x[d];
         p.output.probes.push_back(pp);
       }
-    for (const double id : parse_numbers(prm.get("Boundary reports"), "Output/Boundary reports"))
-      p.output.boundary_reports.push_back(static_cast<unsigned int>(id));
-    p.output.progress = prm.get_bool("Progress");
+    p.output.boundary_reports = parse_id_list(prm.get("Boundary reports"),
+                                              "Output/Boundary reports: boundary id",
+                                              max_boundary_id);
+    p.output.progress         = prm.get_bool("Progress");
     prm.leave_subsection();
 
     // Cross-checks that no single pattern can express.
@@ -831,25 +930,35 @@ namespace thrombosim
 
   namespace
   {
+    /** The text of the parameter file @p file, without a UTF-8 byte-order mark. */
+    std::string
+    read_parameter_file(const std::string &file)
+    {
+      std::error_code ec;
+      if (std::filesystem::is_directory(file, ec))
+        throw InputError("'" + file + "' is a directory, not a parameter file");
+      std::ifstream in(file, std::ios::binary);
+      if (!in)
+        throw InputError("cannot open parameter file '" + file + "'");
+      std::ostringstream s;
+      s << in.rdbuf();
+      std::string text = s.str();
+      // Some editors start UTF-8 files with a byte-order mark; deal.II would take it for a
+      // part of the first keyword.
+      if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+        text.erase(0, 3);
+      return text;
+    }
+
     /** The solute names, read first so that their subsections can be declared. */
     std::vector<std::string>
-    solute_names(const std::string              &file_or_text,
-                 const bool                      is_text,
-                 const std::vector<std::string> &overrides)
+    solute_names(const std::string &text, const std::vector<std::string> &overrides)
     {
       ParameterHandler pre;
       pre.enter_subsection("Solutes");
       pre.declare_entry("Names", "", Anything());
       pre.leave_subsection();
-      if (is_text)
-        pre.parse_input_from_string(file_or_text, "", true);
-      else
-        {
-          std::ifstream in(file_or_text);
-          if (!in)
-            throw InputError("cannot open parameter file '" + file_or_text + "'");
-          pre.parse_input(in, file_or_text, "", true);
-        }
+      pre.parse_input_from_string(text, "", true);
       pre.enter_subsection("Solutes");
       std::string names = pre.get("Names");
       pre.leave_subsection();
@@ -869,6 +978,55 @@ namespace thrombosim
         }
       return out;
     }
+
+    std::string
+    joined(const std::vector<std::string> &names)
+    {
+      std::string s;
+      for (const std::string &n : names)
+        s += (s.empty() ? "" : ", ") + n;
+      return s;
+    }
+
+    /**
+     * What deal.II's parser cannot say clearly: text that is not a case (no 'set' line: an
+     * empty file, only comments), and a solute subsection that Solutes/Names does not list.
+     */
+    void
+    check_structure(const std::string &text, const std::vector<std::string> &names)
+    {
+      std::vector<std::string> stack;
+      bool                     sets = false;
+      std::istringstream       in(text);
+      unsigned int             line_number = 0;
+      for (std::string line; std::getline(in, line);)
+        {
+          ++line_number;
+          line                             = line.substr(0, line.find('#'));
+          const std::vector<std::string> w = words(line);
+          if (w.empty())
+            continue;
+          if (w[0] == "set" || w[0] == "include")
+            sets = true;
+          else if (w[0] == "subsection")
+            {
+              const std::string name = trim(trim(line).substr(10));
+              if (stack.size() == 1 && stack[0] == "Solutes" &&
+                  std::find(names.begin(), names.end(), name) == names.end())
+                throw InputError(
+                  "line " + std::to_string(line_number) + ": 'subsection " + name +
+                  "' in Solutes describes a solute, but Solutes/Names (" +
+                  (names.empty() ? std::string("empty") : "'" + joined(names) + "'") +
+                  ") does not list '" + name + "'");
+              stack.push_back(name);
+            }
+          else if (w[0] == "end" && !stack.empty())
+            stack.pop_back();
+        }
+      if (!sets)
+        throw InputError("no 'set' line: the input is empty or only comments, not a case "
+                         "('thrombosim parameters' lists what a case sets)");
+    }
   } // namespace
 
   Parameters
@@ -877,28 +1035,33 @@ namespace thrombosim
                   const bool                      is_text,
                   const std::vector<std::string> &overrides)
   {
-    const std::string where = is_text ? std::string("parameter text") : file_or_text;
+    const std::string        where = is_text ? std::string("parameter text") : file_or_text;
+    const std::string        text  = is_text ? file_or_text : read_parameter_file(file_or_text);
+    std::vector<std::string> names;
     try
       {
-        declare_parameters(prm, solute_names(file_or_text, is_text, overrides));
-        if (is_text)
-          prm.parse_input_from_string(file_or_text, "parameter text");
-        else
-          {
-            std::ifstream in(file_or_text);
-            if (!in)
-              throw InputError("cannot open parameter file '" + file_or_text + "'");
-            prm.parse_input(in, file_or_text);
-          }
+        names = solute_names(text, overrides);
+        check_structure(text, names);
+        declare_parameters(prm, names);
+        std::istringstream in(text);
+        prm.parse_input(in, where);
       }
-    catch (const InputError &)
+    catch (const InputError &e)
       {
-        throw;
+        throw InputError(where + ": " + e.what());
       }
     catch (const std::exception &e)
       {
         throw InputError(where + ": " + exception_summary(e.what()));
       }
+    // Before the overrides: --set "Output/Directory=" is how the library is told to write no
+    // files (the tests); the command line refuses it.
+    prm.enter_subsection("Output");
+    const bool no_directory = trim(prm.get("Directory")).empty();
+    prm.leave_subsection();
+    if (no_directory)
+      throw InputError(where + ": Output/Directory: must not be empty (the folder the results go "
+                               "to; -o DIR replaces it)");
 
     for (const std::string &o : overrides)
       {
@@ -909,6 +1072,11 @@ namespace thrombosim
         const std::string              value = trim(o.substr(eq + 1));
         if (path.size() < 2)
           throw InputError("--set '" + o + "' must name a section and a parameter");
+        if (path.size() == 3 && path[0] == "Solutes" &&
+            std::find(names.begin(), names.end(), path[1]) == names.end())
+          throw InputError("--set '" + o + "': '" + path[1] +
+                           "' is not a solute: Solutes/Names lists " +
+                           (names.empty() ? std::string("none") : "'" + joined(names) + "'"));
         try
           {
             for (std::size_t i = 0; i + 1 < path.size(); ++i)
@@ -922,6 +1090,21 @@ namespace thrombosim
             throw InputError("--set '" + o + "': " + exception_summary(e.what()));
           }
       }
+
+    // A relative mesh file is relative to the parameter file's folder; the parameters written
+    // with the results name the resolved path, so that they run from anywhere.
+    prm.enter_subsection("Mesh");
+    {
+      const std::filesystem::path mesh = trim(prm.get("File"));
+      if (!is_text && !mesh.empty() && mesh.is_relative())
+        prm.set("File",
+                (std::filesystem::absolute(std::filesystem::path(file_or_text).parent_path()) /
+                 mesh)
+                  .lexically_normal()
+                  .string());
+    }
+    prm.leave_subsection();
+
     try
       {
         return parse_parameters(prm);
@@ -929,6 +1112,11 @@ namespace thrombosim
     catch (const InputError &e)
       {
         throw InputError(where + ": " + e.what());
+      }
+    catch (const std::exception &e)
+      {
+        // get_double() on a value the pattern accepted but strtod cannot hold (1e-400).
+        throw InputError(where + ": " + exception_summary(e.what()));
       }
   }
 } // namespace thrombosim

@@ -525,3 +525,206 @@ TEST(CommandLine, HelpVersionAndMisusedOptions)
   expect_input_error(run_cli("run " + prm + " --set \"Output/Directory=\"", d),
                      {"Output/Directory", "must not be empty"});
 }
+
+// Requirement: a parameter file that starts with a UTF-8 byte-order mark reads as without it.
+TEST(BadInput, ByteOrderMarkIsAccepted)
+{
+  const fs::path d = scratch("bom");
+  write(d / "case.prm", std::string("\xEF\xBB\xBF") + small_case);
+  const Result r = run_cli("check " + (d / "case.prm").string(), d);
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// Requirement: input that is not a case (an empty file, only comments, a directory) and an
+// empty Output/Directory are refused with one line, instead of running the default problem.
+TEST(BadInput, NotACase)
+{
+  const fs::path d = scratch("notacase");
+  write(d / "empty.prm", "");
+  expect_input_error(
+    run_cli_limited("run " + (d / "empty.prm").string() + " -o " + (d / "out").string(), d),
+    {"empty.prm", "no 'set' line"});
+  write(d / "comments.prm", "# a case, one day\n\n   # nothing yet\n");
+  expect_input_error(run_cli_limited("check " + (d / "comments.prm").string(), d),
+                     {"comments.prm", "no 'set' line"});
+  fs::create_directories(d / "folder.prm");
+  expect_input_error(run_cli_limited("run " + (d / "folder.prm").string(), d),
+                     {"folder.prm", "is a directory"});
+  write(d / "nodir.prm", std::string(small_case) + "subsection Output\n  set Directory =\nend\n");
+  expect_input_error(run_cli_limited("run " + (d / "nodir.prm").string(), d),
+                     {"nodir.prm", "Output/Directory", "must not be empty"});
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+// Requirement: a solute subsection that Solutes/Names does not list, a --set into one, and a
+// name without its subsection are each named clearly.
+TEST(BadInput, SoluteSubsectionsAndNames)
+{
+  const fs::path    d      = scratch("solutes");
+  const std::string solute = "subsection Solutes\n  subsection pl\n    set d0 = 1e-3\n  end\nend\n";
+  write(d / "a.prm", std::string(small_case) + solute);
+  expect_input_error(run_cli("check " + (d / "a.prm").string(), d),
+                     {"a.prm", "subsection pl", "Solutes/Names", "does not list 'pl'"});
+  write(d / "b.prm", small_case);
+  expect_input_error(run_cli("check " + (d / "b.prm").string() + " --set \"Solutes/pl/d0=1\"", d),
+                     {"Solutes/pl/d0", "not a solute", "Solutes/Names"});
+  write(d / "c.prm", std::string(small_case) + "subsection Solutes\n  set Names = pl\nend\n");
+  expect_input_error(run_cli("check " + (d / "c.prm").string(), d),
+                     {"Solutes/pl", "needs its subsection"});
+}
+
+// Requirement: probe names are safe as CSV column and file names (letters, digits, '_', '-')
+// and unique; anything else is refused.
+TEST(BadInput, ProbeNames)
+{
+  const fs::path d = scratch("probes");
+  write(d / "case.prm", small_case);
+  const std::string run = "check " + (d / "case.prm").string() + " --set \"Output/Probes=";
+  for (const std::string bad : {"a,b", "a b", "a\\\"b", "a/b"})
+    expect_input_error(run_cli(run + bad + ": 0.5 0.5 1\"", d), {"Output/Probes", "letters"});
+  expect_input_error(run_cli(run + "top: 0.5 0.5 1; top: 0.5 0.5 0\"", d),
+                     {"Output/Probes", "two probes", "top"});
+  EXPECT_EQ(run_cli(run + "top-1: 0.5 0.5 1; top_2: 0.5 0.5 0\"", d).status, 0);
+}
+
+// Requirement: every list of ids is read as integers, strictly: no fraction, sign or
+// exponent, within the id type's range (numbers::internal_face_boundary_id is reserved), and
+// none twice in a report list.
+TEST(BadInput, StrictIds)
+{
+  const fs::path d = scratch("ids");
+  write(d / "case.prm", small_case);
+  const std::string check = "check " + (d / "case.prm").string() + " --set ";
+  for (const std::string v : {"4.7", "4294967300", "4294967295", "-4", "4e0", "four"})
+    expect_input_error(run_cli(check + "\"Output/Boundary reports=" + v + "\"", d),
+                       {"Output/Boundary reports", "'" + v + "'", "integer 0 to 4294967294"});
+  expect_input_error(run_cli(check + "\"Output/Boundary reports=4, 4\"", d),
+                     {"Output/Boundary reports", "twice"});
+  expect_input_error(run_cli(check + "\"Mesh/Solid regions=-1\"", d),
+                     {"Mesh/Solid regions", "'-1'"});
+  expect_input_error(run_cli(check + "\"Mesh/Solid regions=1.5\"", d),
+                     {"Mesh/Solid regions", "'1.5'"});
+  expect_input_error(run_cli(check + "\"Boundary conditions/Fluid pressure=5.0 0\"", d),
+                     {"Fluid pressure", "'5.0'"});
+  expect_input_error(run_cli(check + "\"Boundary conditions/Displacement=0 x 0; 1e0 x 0\"", d),
+                     {"Displacement", "'1e0'"});
+  expect_input_error(run_cli(check + "\"Mesh/Region boxes=1.5: 0 1 0 1 0 1\"", d),
+                     {"Mesh/Region boxes", "'1.5'"});
+  EXPECT_EQ(run_cli(check + "\"Output/Boundary reports=4, 5\"", d).status, 0);
+}
+
+// Requirement: material parameters outside their physical range (a shear modulus must be
+// positive and at most 1e12 MPa; 1e-400 reads as 0) give one line naming the parameter and
+// exit 1, never a solver exception. 120 s limit: the old code ran into the linear solver.
+TEST(BadInput, MaterialRanges)
+{
+  const fs::path d = scratch("material");
+  write(d / "case.prm", small_case);
+  const std::string run =
+    "run " + (d / "case.prm").string() + " -o " + (d / "out").string() + " --set ";
+  for (const std::string v : {"1e308", "0", "1e-400"})
+    expect_input_error(run_cli_limited(run + "\"Material/Ground substance/mu=" + v + "\"", d),
+                       {"mu", v});
+  expect_input_error(run_cli_limited(run + "\"Material/Ground substance/mu=0\" --set " +
+                                       "\"Material/Ground substance/lambda=0\"",
+                                     d),
+                     {"mu", "0"});
+  expect_input_error(run_cli_limited(run + "\"Material/Ground substance/lambda=1e-400\"", d),
+                     {"lambda", "1e-400"});
+  expect_input_error(run_cli_limited(run + "\"Material/Solid region/mu=0\"", d), {"mu", "0"});
+  expect_input_error(run_cli_limited(run + "\"Material/Solid region/lambda=1e300\"", d),
+                     {"lambda", "1e300"});
+  expect_input_error(run_cli_limited(run + "\"Thrombus/Fibrin/k1=1e300\"", d), {"k1", "1e300"});
+  expect_input_error(run_cli_limited(run + "\"Material/Permeability/p1=1e300\"", d),
+                     {"p1", "1e300"});
+  // In the file, the message names the file too.
+  write(d / "file.prm",
+        std::string(small_case) +
+          "subsection Material\n  subsection Ground substance\n    set mu = 1e308\n  end\nend\n");
+  expect_input_error(run_cli_limited("check " + (d / "file.prm").string(), d),
+                     {"file.prm", "mu", "1e308"});
+}
+
+// Requirement: Boundary conditions/Fluid pressure prescribes the bath's gauge pressure p, not
+// p-tilde: with a solute held at c* the boundary's p-tilde is value - R theta Phi c*
+// (MODEL.md section 7), and the reference says so.
+TEST(BoundaryConditions, FluidPressureIsTheBathPressure)
+{
+  const double value = 0.01, c = 1.; // MPa, nmol/mm^3
+  const auto   s = run_text(std::string(small_case) + R"(
+subsection Solutes
+  set Names = pl
+  subsection pl
+    set d0 = 1e-3
+    set Initial concentration = 1
+    set Held fixed = true
+  end
+end
+subsection Boundary conditions
+  set Pressure =
+  set Fluid pressure = 5 0.01
+end
+subsection Output
+  set Probes = top: 0.5 0.5 1
+end
+)");
+  const double R = 8.314e-6, theta = 310., Phi = 1.; // the defaults
+  // A Dirichlet value at a node of the face: exact up to the linear solve (1e-12 relative).
+  EXPECT_NEAR(s.probes.at(s.probes.rows.size() - 1, "top_p"), value - R * theta * Phi * c, 1e-12);
+  const fs::path d = scratch("fluidpressure");
+  ASSERT_EQ(run_cli("parameters", d).status, 0);
+  const std::string ref = read_text((d / "stdout.txt").string());
+  const std::size_t at  = ref.find("  Fluid pressure =");
+  ASSERT_NE(at, std::string::npos);
+  // The entry: its line, the allowed values and the help text.
+  std::size_t end = at;
+  for (unsigned int i = 0; i < 3; ++i)
+    end = ref.find('\n', end) + 1;
+  const std::string entry = ref.substr(at, end - at);
+  EXPECT_NE(entry.find("bath"), std::string::npos) << entry;
+  EXPECT_NE(entry.find("not p-tilde"), std::string::npos) << entry;
+  EXPECT_NE(entry.find("p - R theta Phi sum c*"), std::string::npos) << entry;
+}
+
+// Requirement: a relative Mesh/File is relative to the parameter file's folder, whatever the
+// current directory.
+TEST(CommandLine, MeshFileRelativeToParameterFile)
+{
+  const fs::path d = scratch("meshpath");
+  fs::create_directories(d / "case");
+  write(d / "case" / "column.msh", R"($MeshFormat
+2.2 0 8
+$EndMeshFormat
+$Nodes
+4
+1 0 0 0
+2 0.25 0 0
+3 0.25 1 0
+4 0 1 0
+$EndNodes
+$Elements
+4
+1 1 2 2 1 1 2
+2 1 2 3 3 3 4
+3 1 2 1 4 2 3
+4 3 2 7 1 1 2 3 4
+$EndElements
+)");
+  write(d / "case" / "case.prm", R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = gmsh
+  set File = column.msh
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Fluid pressure = 3 0
+end
+)");
+  fs::create_directories(d / "elsewhere");
+  const Result r =
+    run_cli("check ../case/case.prm", d, "cd " + (d / "elsewhere").string() + " && ");
+  EXPECT_EQ(r.status, 0) << r.err;
+}

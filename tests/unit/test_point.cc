@@ -733,8 +733,9 @@ namespace
 
 // Requirement: `thrombosim point` writes point.csv and the four per-direction tables (whose
 // comment lines give the microsphere directions of the columns, to 12 digits) and
-// parameters.prm, and prints a summary; a malformed Point/Axis entry, an unknown curve and an
-// undetermined stress-controlled stretch each exit 1 with one line naming the parameter.
+// parameters.prm, and prints a summary; a malformed Point/Axis entry, an unknown curve and a
+// shear modulus of 0 (outside its range; it would leave the stretches undetermined) each exit
+// 1 with one line naming the parameter.
 TEST(MaterialPoint, CommandLine)
 {
   const fs::path d = scratch("cli");
@@ -783,5 +784,5 @@ TEST(MaterialPoint, CommandLine)
   expect_one_line_error(run_cli("point " + prm + " --set \"Point/Axis y=stress 0\"" +
                                   " --set \"Material/Ground substance/mu=0\"",
                                 d),
-                        {"Point/Axis y", "Point/Axis z", "mu"});
+                        {"mu", "1e-12"}); // mu = 0 is outside its range now
 }
