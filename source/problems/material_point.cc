@@ -44,6 +44,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -181,8 +182,15 @@ namespace thrombosim
       void
       record(const double t, const PointResponse &p, const Loads &l);
 
+      /**
+       * Writes parameters.prm and the heads of the CSV files (rank 0, unless the output
+       * directory is empty); record() then appends each row as it is computed.
+       */
       void
-      write_files(const std::string &parameter_text) const;
+      open_files(const std::string &parameter_text);
+
+      /** The CSV files in the order point, fibrin, collagen, fibrin_rate, collagen_rate. */
+      std::vector<std::unique_ptr<AppendedFile>> files;
     };
 
 
@@ -572,24 +580,49 @@ namespace thrombosim
       summary.collagen.rows.push_back(collagen);
       summary.fibrin_rate.rows.push_back(fibrin_rate);
       summary.collagen_rate.rows.push_back(collagen_rate);
+
+      if (!files.empty())
+        {
+          const Table *tables[5] = {&summary.point,
+                                    &summary.fibrin,
+                                    &summary.collagen,
+                                    &summary.fibrin_rate,
+                                    &summary.collagen_rate};
+          for (unsigned int i = 0; i < 5; ++i)
+            {
+              // The row as table_csv() writes it: one number format for every file.
+              Table row;
+              row.rows.push_back(tables[i]->rows.back());
+              const std::string text = table_csv(row);
+              files[i]->append(text.substr(text.find('\n') + 1));
+            }
+        }
     }
 
 
 
     void
-    MaterialPointDriver::write_files(const std::string &parameter_text) const
+    MaterialPointDriver::open_files(const std::string &parameter_text)
     {
       if (par.output.directory.empty() ||
           dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
         return;
-      const std::string dir = par.output.directory + "/";
+      namespace fs = std::filesystem;
       make_directory(par.output.directory);
       if (!parameter_text.empty())
-        write_atomically(dir + "parameters.prm", parameter_text);
-      write_atomically(dir + par.point.output_file, table_csv(summary.point));
+        write_atomically(par.output.directory + "/parameters.prm", parameter_text);
+      // A relative Output file is in the output directory, an absolute one where it says.
+      const fs::path    file      = fs::path(par.point.output_file).is_absolute() ?
+                                      fs::path(par.point.output_file) :
+                                      fs::path(par.output.directory) / par.point.output_file;
+      const std::string parameter = "Point/Output file";
+      if (file.has_parent_path())
+        make_directory(file.parent_path().string(), parameter);
+      files.push_back(
+        std::make_unique<AppendedFile>(file.string(), table_csv(summary.point), parameter));
 
       // point.csv -> point_fibrin.csv, ...
-      std::string stem = par.point.output_file;
+      std::string stem = file.string();
       if (stem.size() > 4 && stem.substr(stem.size() - 4) == ".csv")
         stem.resize(stem.size() - 4);
       for (const auto &[table, suffix] :
@@ -597,7 +630,8 @@ namespace thrombosim
             std::make_pair(&summary.collagen, "_collagen.csv"),
             std::make_pair(&summary.fibrin_rate, "_fibrin_rate.csv"),
             std::make_pair(&summary.collagen_rate, "_collagen_rate.csv")})
-        write_atomically(dir + stem + suffix, direction_table_csv(*table));
+        files.push_back(
+          std::make_unique<AppendedFile>(stem + suffix, direction_table_csv(*table), parameter));
     }
 
 
@@ -607,6 +641,7 @@ namespace thrombosim
     {
       dealii::Timer timer;
       set_up_tables();
+      open_files(parameter_text);
       const bool progress = !quiet && par.output.progress &&
                             dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
@@ -668,15 +703,12 @@ namespace thrombosim
         }
       catch (const PhysicsError &)
         {
-          // Keep what was computed: the tables up to the failure are written, then it stops.
-          summary.wall_seconds = timer.wall_time();
-          write_files(parameter_text);
+          // What was computed is in the files already (record() appends each row).
           throw;
         }
       if (matrix)
         summary.max_generations = state.old.collagen.memory().max_generations_per_direction;
       summary.wall_seconds = timer.wall_time();
-      write_files(parameter_text);
       return summary;
     }
   } // namespace

@@ -728,3 +728,82 @@ end
     run_cli("check ../case/case.prm", d, "cd " + (d / "elsewhere").string() + " && ");
   EXPECT_EQ(r.status, 0) << r.err;
 }
+
+// Requirement: an output directory that cannot be written is named (Output/Directory or -o)
+// in one line, for run and point; an absolute Point/Output file is used as it is, a relative
+// one in a missing folder gets the folder created. (Root may write anywhere permissions
+// forbid; /proc/self is a directory nobody can create files in.)
+TEST(BadInput, OutputPaths)
+{
+  const fs::path d = scratch("paths");
+  write(d / "case.prm", small_case);
+  for (const std::string mode : {"run ", "point "})
+    {
+      const std::string input = mode == "run " ? (d / "case.prm").string() : point_case();
+      expect_input_error(run_cli_limited(mode + input + " -o /proc/self", d),
+                         {"Output/Directory (or -o)", "/proc/self"});
+      expect_input_error(run_cli_limited(mode + input + " -o /proc/self/x", d),
+                         {"Output/Directory (or -o)", "/proc/self/x"});
+      write(d / "file", "");
+      expect_input_error(run_cli_limited(mode + input + " -o " + (d / "file" / "out").string(), d),
+                         {"Output/Directory (or -o)", "file/out"});
+    }
+  const std::string point = "point " + point_case() + " --set \"Time/End time=100\" -o ";
+  Result r = run_cli_limited(point + (d / "abs").string() + " --set \"Point/Output file=" +
+                               (d / "elsewhere" / "p.csv").string() + "\"",
+                             d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "elsewhere" / "p.csv"));
+  EXPECT_TRUE(fs::exists(d / "elsewhere" / "p_fibrin.csv"));
+  EXPECT_TRUE(fs::exists(d / "abs" / "parameters.prm"));
+  r = run_cli_limited(point + (d / "rel").string() + " --set \"Point/Output file=a/b/p.csv\"", d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(read_csv_rows((d / "rel" / "a" / "b" / "p.csv").string()).size(), 1u);
+  EXPECT_TRUE(fs::exists(d / "rel" / "a" / "b" / "p_collagen_rate.csv"));
+  expect_input_error(run_cli_limited(point + (d / "bad").string() +
+                                       " --set \"Point/Output file=/proc/self/p.csv\"",
+                                     d),
+                     {"Point/Output file", "/proc/self"});
+}
+
+// Requirement: the point driver appends each row as it is computed: a run killed mid-way
+// leaves its CSV files with every finished row whole (read by Python's csv module), and a
+// finished run has one row per step plus t = 0.
+TEST(MaterialPointFiles, RowsAppendedAsComputed)
+{
+  const fs::path d   = scratch("pointkill");
+  const fs::path out = d / "out";
+  // 6e6 s in steps of at most 50 s: over 1e5 steps, far more than the poll below waits for.
+  const std::string cmd = "cd " + d.string() + " && (" + binary() + " point " + point_case() +
+                          " --set \"Time/Maximum step=50\" -o " + out.string() +
+                          " > log.txt 2>&1 & pid=$!; for i in $(seq 400); do"
+                          " n=$(cat " +
+                          (out / "point.csv").string() +
+                          " 2>/dev/null | wc -l); [ \"$n\" -ge 20 ] && break; sleep 0.05; done;"
+                          " kill -9 $pid; wait $pid 2>/dev/null; true)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string check = "python3 -c \"import csv, sys\n"
+                            "for f, skip in ((sys.argv[1], 0), (sys.argv[2], 3)):\n"
+                            "    rows = list(csv.reader(open(f)))[skip:]\n"
+                            "    assert len(rows) >= 3, (f, len(rows))\n"
+                            "    for r in rows[1:]:\n"
+                            "        assert len(r) == len(rows[0]), (f, r)\n"
+                            "        [float(x) for x in r]\n"
+                            "\" " +
+                            (out / "point.csv").string() + " " +
+                            (out / "point_fibrin.csv").string();
+  EXPECT_EQ(std::system(check.c_str()), 0);
+
+  const Result r = run_cli_limited("point " + point_case() + " --set \"Time/End time=1000\" -o " +
+                                     (d / "done").string(),
+                                   d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string summary = read_text((d / "stdout.txt").string());
+  const auto        rows    = read_csv_rows((d / "done" / "point.csv").string());
+  // The last line: "thrombosim point: N steps to ..."
+  const std::size_t at = summary.find("thrombosim point: ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  EXPECT_EQ(summary.substr(at + 18, summary.find(" steps", at) - at - 18),
+            std::to_string(rows.size() - 1));
+  EXPECT_EQ(read_csv_rows((d / "done" / "point_collagen.csv").string()).size(), rows.size());
+}

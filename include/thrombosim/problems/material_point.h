@@ -19,7 +19,10 @@
  * PointSummary::point, and beside it <stem>_fibrin.csv, <stem>_collagen.csv,
  * <stem>_fibrin_rate.csv, <stem>_collagen_rate.csv: three comment lines '# nx,...', '# ny,...',
  * '# nz,...' with the microsphere direction of each column (12 digits), the header
- * time,d01,...,d45 and one row per output time; and parameters.prm.
+ * time,d01,...,d45 and one row per output time; and parameters.prm. A relative Output file
+ * is in the output directory, an absolute one where it names (its folder is created). The CSV
+ * files grow as the steps are computed, each row appended whole in one write, so that a run
+ * that stops (killed, or a step that cannot be solved) leaves every row it finished.
  *
  * This header is light on purpose (no deal.II): the application and the tests include it.
  */
