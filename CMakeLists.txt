@@ -78,6 +78,10 @@ target_link_libraries(bench_consolidation thrombosim_lib)
 target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_consolidation)
 add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:thrombosim>)
+# scripts/setup in a copied checkout (a fake one: no packages, no build), and the examples'
+# READMEs and comments against scripts/run and their parameter files.
+add_test(NAME setup_moved_build COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_setup.sh)
+add_test(NAME example_docs COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_example_docs.py ${CMAKE_SOURCE_DIR})
 
 # The study scripts (Python 3, matplotlib from Debian): the sweep runner and the figures of the
 # sensitivity study (quick mode), with the check that every panel is a real image.
