@@ -235,7 +235,9 @@ namespace thrombosim
             "",
             Anything(),
             "Comma-separated solute names (e.g. plasmin, fibroblast); each gets a subsection "
-            "'Solutes/<name>' and an unknown effective concentration. Empty: no solutes.");
+            "'Solutes/<name>' and an unknown effective concentration. Empty: no solutes. A name is "
+            "letters, digits and _, not an output column's (time, ux, uy, uz, ur, p, J, rho_f, "
+            "rho_c, phi_s, fluid_volume, mixture_volume, solid_volume, fibrin, collagen).");
     declare(prm, "Gas constant", "8.314e-6", Double(0, inf), "R [N mm/(nmol K)].");
     declare(
       prm, "Temperature", "310", Double(0, inf), "theta [K]; 0 switches the osmotic terms off.");
@@ -975,6 +977,26 @@ namespace thrombosim
           for (std::size_t j = 0; j < i; ++j)
             if (out[i] == out[j])
               throw InputError("Solutes/Names: '" + out[i] + "' is listed twice");
+          // A solute's name heads columns beside the other fields' (probes.csv: <probe>_p,
+          // <probe>_<solute>; amounts.csv: fluid_volume, <solute>, fibrin ...).
+          for (const char *reserved : {"time",
+                                       "ux",
+                                       "uy",
+                                       "uz",
+                                       "ur",
+                                       "p",
+                                       "J",
+                                       "rho_f",
+                                       "rho_c",
+                                       "phi_s",
+                                       "fluid_volume",
+                                       "mixture_volume",
+                                       "solid_volume",
+                                       "fibrin",
+                                       "collagen"})
+            if (out[i] == reserved)
+              throw InputError("Solutes/Names: '" + out[i] +
+                               "' is the name of an output column; choose another");
         }
       return out;
     }

@@ -252,23 +252,10 @@ namespace thrombosim
                 throw input_error(parameter + ": mode '" + par.point.mode[a] +
                                   "' must be 'stretch' or 'stress'");
             }
-          // The stretches of stress-controlled axes must be determined. At the reference state
-          // the ground substance's tangent on k such axes is lambda 1 1^T + 2 mu I, with
-          // determinant (2 mu)^(k-1) (2 mu + k lambda); the fibres (tension only) may add
-          // nothing there.
-          const unsigned int k  = stress_axes.size();
-          const double       mu = par.material.mu, lm = par.material.lambda;
-          if (k > 0 && !(mu > 0. || (k == 1 && lm > 0.)))
-            {
-              std::string axes;
-              for (const unsigned int a : stress_axes)
-                axes += std::string(axes.empty() ? "" : ", ") + "Point/Axis " + axis_names[a];
-              throw input_error(axes +
-                                ": the stress-controlled stretches are undetermined "
-                                "with Material/Ground substance/mu = " +
-                                format_number(mu) + ", lambda = " + format_number(lm) +
-                                " (needs mu > 0, or lambda > 0 with one stress axis)");
-            }
+          // The stretches of stress-controlled axes are determined: at the reference state the
+          // ground substance's tangent on k such axes is lambda 1 1^T + 2 mu I, with
+          // determinant (2 mu)^(k-1) (2 mu + k lambda) > 0, since Material/Ground substance/mu
+          // is at least 1e-12 MPa by its range (parameters.cc).
         }
 
       const auto base_concentration = [&](const std::string &solute, const double constant) {

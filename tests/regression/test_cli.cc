@@ -556,8 +556,9 @@ TEST(BadInput, NotACase)
   EXPECT_FALSE(fs::exists(d / "out"));
 }
 
-// Requirement: a solute subsection that Solutes/Names does not list, a --set into one, and a
-// name without its subsection are each named clearly.
+// Requirement: a solute subsection that Solutes/Names does not list, a --set into one, a
+// name without its subsection and a name that is already an output column are each named
+// clearly.
 TEST(BadInput, SoluteSubsectionsAndNames)
 {
   const fs::path    d      = scratch("solutes");
@@ -571,6 +572,11 @@ TEST(BadInput, SoluteSubsectionsAndNames)
   write(d / "c.prm", std::string(small_case) + "subsection Solutes\n  set Names = pl\nend\n");
   expect_input_error(run_cli("check " + (d / "c.prm").string(), d),
                      {"Solutes/pl", "needs its subsection"});
+  // A name that heads another column of probes.csv or amounts.csv would duplicate it.
+  for (const std::string reserved : {"p", "J", "fluid_volume", "fibrin"})
+    expect_input_error(
+      run_cli("check " + (d / "b.prm").string() + " --set \"Solutes/Names=" + reserved + "\"", d),
+      {"Solutes/Names", "'" + reserved + "'", "output column"});
 }
 
 // Requirement: probe names are safe as CSV column and file names (letters, digits, '_', '-')
