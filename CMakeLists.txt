@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.13)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 deal_ii_initialize_cached_variables()
 
-project(thrombosim CXX)
+project(thrombosim VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -51,6 +51,7 @@ target_compile_options(thrombosim_lib PRIVATE -Wall)
 add_executable(thrombosim app/main.cc)
 target_link_libraries(thrombosim thrombosim_lib)
 deal_ii_setup_target(thrombosim)
+target_compile_definitions(thrombosim PRIVATE THROMBOSIM_VERSION="${PROJECT_VERSION}")
 
 enable_testing()
 find_package(GTest REQUIRED)
@@ -93,6 +94,10 @@ target_link_libraries(bench_consolidation thrombosim_lib)
 target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_consolidation)
 add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:thrombosim>)
+# scripts/setup in a copied checkout (a fake one: no packages, no build), and the examples'
+# READMEs and comments against scripts/run and their parameter files.
+add_test(NAME setup_moved_build COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_setup.sh)
+add_test(NAME example_docs COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_example_docs.py ${CMAKE_SOURCE_DIR})
 
 # The study scripts (Python 3, matplotlib from Debian): the sweep runner and the figures of the
 # sensitivity study (quick mode), with the check that every panel is a real image.
