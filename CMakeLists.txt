@@ -30,11 +30,13 @@ add_library(thrombosim_lib
   source/assembly/wall_cell.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
+  source/io/collective.cc
   source/io/material_parameters.cc
   source/io/output_files.cc
   source/io/parameters.cc
   source/io/parameter_reference.cc
   source/io/reports.cc
+  source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
   source/problems/analytic.cc
@@ -69,7 +71,8 @@ function(thrombosim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc)
+thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
+  tests/unit/test_stages.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE

@@ -107,6 +107,13 @@ namespace thrombosim
     return name.empty() || name == "none" || curves.count(name) > 0;
   }
 
+  void
+  LoadCurveRegistry::add(const std::string &name, const LoadCurve &curve)
+  {
+    if (!curves.emplace(name, curve).second)
+      throw InputError("load curve '" + name + "' is defined twice");
+  }
+
   std::vector<double>
   LoadCurveRegistry::all_breakpoints() const
   {

@@ -26,6 +26,17 @@ namespace thrombosim
       throw InputError("Time/End time must be larger than the start time");
     if (!(s.min_step > 0. && s.min_step <= s.initial_step && s.initial_step <= s.max_step))
       throw InputError("Time: need 0 < Minimum step <= Initial step <= Maximum step");
+    for (const Settings::Segment &g : s.segments)
+      if (!(g.end > g.start && s.min_step <= g.initial_step && g.initial_step <= g.max_step))
+        throw InputError("Stages: need a positive duration and Minimum step <= initial step "
+                         "<= maximum step in every stage");
+    if (const Settings::Segment *g = segment_at(t))
+      dt = g->initial_step;
+    for (const Settings::Segment &g : s.segments)
+      {
+        must.push_back(g.start);
+        must.push_back(g.end);
+      }
     for (const double m : s.must_points)
       if (m > s.start_time + time_eps(m) && m < s.end_time - time_eps(m))
         must.push_back(m);
@@ -82,7 +93,26 @@ namespace thrombosim
       dt *= s.growth;
     if (landed_on_must_point && s.reset_at_must_points)
       dt = s.initial_step;
-    dt = std::min(std::max(dt, s.min_step), s.max_step);
+    if (const Settings::Segment *g = segment_at(t))
+      if (std::abs(t - g->start) <= time_eps(g->start))
+        dt = g->initial_step;
+    dt = std::min(std::max(dt, s.min_step), max_step_at(t));
+  }
+
+  const TimeStepper::Settings::Segment *
+  TimeStepper::segment_at(const double time) const
+  {
+    for (const Settings::Segment &g : s.segments)
+      if (time >= g.start - time_eps(g.start) && time < g.end - time_eps(g.end))
+        return &g;
+    return nullptr;
+  }
+
+  double
+  TimeStepper::max_step_at(const double time) const
+  {
+    const Settings::Segment *g = segment_at(time);
+    return g != nullptr ? g->max_step : s.max_step;
   }
 
   bool

@@ -7,6 +7,8 @@
 #include <thrombosim/base/load_curve.h>
 #include <thrombosim/io/material_parameters.h>
 
+#include <algorithm>
+
 namespace thrombosim
 {
   materials::ReactiveFibreParameters
@@ -84,11 +86,62 @@ namespace thrombosim
 
 
 
+  void
+  add_stage_curves(const Parameters &p, LoadCurveRegistry &curves)
+  {
+    double t = p.start_time();
+    for (const Parameters::Stage &st : p.stages)
+      {
+        for (const auto &[name, T] : st.ramps)
+          {
+            if (curves.has(name))
+              throw InputError("Stages/List: stage '" + st.name + "' ramps '" + name +
+                               "', which Load curves/Curves or another stage defines already");
+            curves.add(name, LoadCurve({{t, 0.}, {t + T, 1.}}));
+          }
+        for (const std::string &name : st.switch_on)
+          {
+            if (curves.has(name))
+              throw InputError("Stages/List: stage '" + st.name + "' switches on '" + name +
+                               "', which Load curves/Curves or another stage defines already");
+            curves.add(name, LoadCurve({{t, 0.}, {t, 1.}}));
+          }
+        for (const std::string &solute : st.set_solutes)
+          {
+            bool found = false;
+            for (const auto &sol : p.solutes.list)
+              found = found || sol.name == solute;
+            if (!found)
+              throw InputError("Stages/List: stage '" + st.name + "' sets solute '" + solute +
+                               "', which is not in Solutes/Names");
+          }
+        t += st.duration;
+      }
+  }
+
+
+
+  double
+  reaction_step(const Parameters &p, const double t_old, const double t_new)
+  {
+    double dt = std::max(0., t_new - std::max(t_old, p.thrombus.reactions_start));
+    double t  = p.start_time();
+    for (const Parameters::Stage &st : p.stages)
+      {
+        if (st.reactions)
+          dt += std::max(0., std::min(t_new, t + st.duration) - std::max(t_old, t));
+        t += st.duration;
+      }
+    return dt;
+  }
+
+
+
   TimeStepper::Settings
   run_time_settings(const Parameters &p, const LoadCurveRegistry &curves)
   {
     TimeStepper::Settings ts;
-    ts.start_time           = 0.;
+    ts.start_time           = p.start_time();
     ts.end_time             = p.time.end_time;
     ts.initial_step         = p.time.initial_step;
     ts.min_step             = p.time.min_step;
@@ -102,6 +155,27 @@ namespace thrombosim
       ts.must_points.push_back(b);
     if (p.thrombus.fibres && p.thrombus.reactions_start > 0.)
       ts.must_points.push_back(p.thrombus.reactions_start);
+    double t = ts.start_time;
+    for (const Parameters::Stage &st : p.stages)
+      {
+        TimeStepper::Settings::Segment g;
+        g.start        = t;
+        g.end          = t + st.duration;
+        g.initial_step = st.initial_step > 0. ? st.initial_step : p.time.initial_step;
+        g.max_step     = st.max_step > 0. ? st.max_step : p.time.max_step;
+        ts.segments.push_back(g);
+        t += st.duration;
+      }
+    if (!p.stages.empty())
+      {
+        // The evolution after the stages starts afresh, with the Time section's steps.
+        TimeStepper::Settings::Segment g;
+        g.start        = 0.;
+        g.end          = p.time.end_time;
+        g.initial_step = p.time.initial_step;
+        g.max_step     = p.time.max_step;
+        ts.segments.push_back(g);
+      }
     return ts;
   }
 } // namespace thrombosim

@@ -4,6 +4,7 @@
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/parameters.h>
+#include <thrombosim/io/stages.h>
 
 #include <algorithm>
 #include <cctype>
@@ -177,13 +178,17 @@ namespace thrombosim
     declare(prm,
             "Type",
             "box",
-            Selection("box|annulus|quarter annulus|quarter cylinder|gmsh"),
+            Selection("box|annulus|quarter annulus|quarter cylinder|vessel|gmsh"),
             "Built-in generator or a Gmsh file. box: boundary ids 0/1 at x min/max, "
             "2/3 at y min/max, 4/5 at z min/max (axisymmetric: 0/1 at r min/max, 2/3 "
             "at z min/max). annulus (axisymmetric rectangle [inner, outer] x "
             "[0, length], ids as box). quarter annulus / quarter cylinder (3D, "
             "x,y >= 0, z in [0, length]): 0 inner surface, 1 outer surface, 2 plane "
-            "x = 0, 3 plane y = 0, 4 z = 0, 5 z = length.");
+            "x = 0, 3 plane y = 0, 4 z = 0, 5 z = length. vessel (the occlusive thrombus: "
+            "subsection Vessel; axisymmetric r-z half section, or the 3D quarter segment): "
+            "material 0 thrombus, 1 wall; 0 mid-plane z = 0, 1 axis r = 0 (axisymmetric), 2 "
+            "blood surface of the thrombus, 3 inner wall surface beyond the thrombus, 4 outer "
+            "wall surface, 5 wall end, 6/7 planes x = 0 / y = 0 (3D).");
     declare(prm,
             "File",
             "",
@@ -198,6 +203,12 @@ namespace thrombosim
     declare(prm, "Radial cells", "4", Integer(1, 10000), "Cells across the radius.");
     declare(prm, "Axial cells", "4", Integer(1, 10000), "Cells along the length.");
     declare(prm, "Global refinements", "0", Integer(0, 10), "Uniform refinements.");
+    declare(prm,
+            "Check size",
+            "true",
+            Bool(),
+            "Estimate the cells, dofs and memory of the mesh before building it and refuse "
+            "one that would not fit in this machine's memory (false: go on regardless).");
     declare(prm,
             "Distortion",
             "0",
@@ -221,6 +232,34 @@ namespace thrombosim
             Integer(0, 255),
             "A boundary id that names the mixture/solid interface in 'Boundary "
             "conditions/Concentration' (e.g. cells entering from the wall).");
+    enter(prm, "Vessel");
+    declare(prm, "Thrombus radius", "0.6", Double(0, inf), "= inner wall radius [mm] (Table 1).");
+    declare(prm,
+            "Thrombus half length",
+            "2",
+            Double(0, inf),
+            "Half the thrombus length, the mid-plane at z = 0 [mm] (Table 1: length 4).");
+    declare(prm, "Wall thickness", "0.1", Double(0, inf), "[mm] (Table 1).");
+    declare(prm,
+            "Wall half length",
+            "4",
+            Double(0, inf),
+            "Half the modelled vein length [mm] (Table 1: length 8).");
+    declare(prm, "Thrombus radial cells", "6", Integer(1, 10000), "Cells along a radius.");
+    declare(prm, "Wall radial cells", "2", Integer(1, 10000), "Cells through the wall.");
+    declare(prm, "Thrombus axial cells", "8", Integer(1, 10000), "Cells along z in the thrombus.");
+    declare(prm,
+            "Wall axial cells",
+            "4",
+            Integer(1, 10000),
+            "Cells along z in the wall beyond the thrombus.");
+    declare(prm,
+            "Grading",
+            "1",
+            Double(1, 1000),
+            "Largest over smallest cell of each graded row: cells shrink toward the wall and "
+            "toward the blood surface (1: uniform).");
+    leave(prm);
     leave(prm);
 
     enter(prm, "Finite element");
@@ -493,11 +532,30 @@ namespace thrombosim
             "A step that converged in at most this many Newton iterations grows.");
     declare(prm, "Must points", "", Anything(), "Times that are hit exactly [s], comma separated.");
     declare(prm,
+            "Maximum steps",
+            "1000000",
+            Integer(1),
+            "A run that would need more time steps (at Maximum step, or taken) stops with "
+            "a message: a guard against an End time or a Maximum step off by orders.");
+    declare(prm,
             "Reset step at must points",
             "true",
             Bool(),
             "After a must-point (load-curve points included) restart from the initial "
             "step: loads change their rate there.");
+    leave(prm);
+
+    enter(prm, "Stages");
+    declare(prm,
+            "List",
+            "",
+            Anything(),
+            "Load stages run one after the other before t = 0 (reactions off unless said): "
+            "'name: duration[, step INITIAL MAX][, ramp CURVE TIME][, on CURVE][, set "
+            "SOLUTE][, reactions]; ...' [s]. A stage defines the load curves it ramps (0 "
+            "before it, 1 after the ramp) or switches on (0 -> 1 at its start); 'set' puts a "
+            "solute at its initial concentration in the mixture at the stage start (0 "
+            "before). Must-points at every stage boundary. Empty: no stages.");
     leave(prm);
 
     enter(prm, "Newton");
@@ -663,6 +721,19 @@ namespace thrombosim
     p.mesh.solid_regions =
       parse_id_list(prm.get("Solid regions"), "Mesh/Solid regions: material id", max_material_id);
     p.mesh.interface_id = prm.get_integer("Interface id");
+    p.mesh.check_size   = prm.get_bool("Check size");
+    prm.enter_subsection("Vessel");
+    auto &v                = p.mesh.vessel;
+    v.thrombus_radius      = prm.get_double("Thrombus radius");
+    v.thrombus_half_length = prm.get_double("Thrombus half length");
+    v.wall_thickness       = prm.get_double("Wall thickness");
+    v.wall_half_length     = prm.get_double("Wall half length");
+    v.n_radial_thrombus    = prm.get_integer("Thrombus radial cells");
+    v.n_radial_wall        = prm.get_integer("Wall radial cells");
+    v.n_axial_thrombus     = prm.get_integer("Thrombus axial cells");
+    v.n_axial_wall         = prm.get_integer("Wall axial cells");
+    v.grading              = prm.get_double("Grading");
+    prm.leave_subsection();
     prm.leave_subsection();
 
     prm.enter_subsection("Finite element");
@@ -824,6 +895,10 @@ namespace thrombosim
     p.time.easy_iterations      = prm.get_integer("Easy iterations");
     p.time.must_points          = parse_numbers(prm.get("Must points"), "Time/Must points");
     p.time.reset_at_must_points = prm.get_bool("Reset step at must points");
+    p.time.max_steps            = prm.get_integer("Maximum steps");
+    prm.leave_subsection();
+    prm.enter_subsection("Stages");
+    p.stages = parse_stages(prm.get("List"));
     prm.leave_subsection();
 
     prm.enter_subsection("Newton");

@@ -9,6 +9,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/io/collective.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
@@ -62,17 +63,26 @@ namespace thrombosim
     const unsigned int     n_per_probe = this->n_per_probe();
     std::vector<double>    local(par.output.probes.size() * n_per_probe, 0.);
     std::vector<double>    found(par.output.probes.size(), 0.);
+    std::string            failure;
     for (unsigned int k = 0; k < par.output.probes.size(); ++k)
       {
         Point<dim> x;
         for (unsigned int d = 0; d < dim; ++d)
           x[d] = par.output.probes[k].x[d];
+        // Only the search may say that the point is not in (this rank's part of) the mesh.
+        std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> cp;
         try
           {
-            const auto cp =
-              GridTools::find_active_cell_around_point(disc.mapping, disc.dof_handler, x);
-            if (cp.first.state() != IteratorState::valid || !cp.first->is_locally_owned())
-              continue;
+            cp = GridTools::find_active_cell_around_point(disc.mapping, disc.dof_handler, x);
+          }
+        catch (const std::exception &)
+          {
+            continue;
+          }
+        if (cp.first.state() != IteratorState::valid || !cp.first->is_locally_owned())
+          continue;
+        try
+          {
             const Quadrature<dim> qx(GeometryInfo<dim>::project_to_unit_cell(cp.second));
             FEValues<dim>         fv(disc.mapping[0],
                              cp.first->get_fe(),
@@ -132,9 +142,17 @@ namespace thrombosim
               }
             found[k] = 1.;
           }
-        catch (const std::exception &)
-          {}
+        catch (const PhysicsError &e)
+          {
+            failure = "Output/Probes: the state at point '" + par.output.probes[k].name +
+                      "' is inadmissible: " + e.what();
+            found[k] = 1.;
+          }
       }
+    if (Utilities::MPI::max(failure.empty() ? 0 : 1, disc.mpi) > 0)
+      throw PhysicsError(failure.empty() ? std::string("Output/Probes: a probe failed on "
+                                                       "another rank") :
+                                           failure);
     Utilities::MPI::sum(local, disc.mpi, local);
     Utilities::MPI::sum(found, disc.mpi, found);
     for (unsigned int k = 0; k < found.size(); ++k)
@@ -365,16 +383,17 @@ namespace thrombosim
     arow.insert(arow.end(), amounts.begin(), amounts.end());
     summary.amounts.rows.push_back(arow);
 
-    if (Utilities::MPI::this_mpi_process(disc.mpi) == 0 && !par.output.directory.empty())
+    if (par.output.directory.empty())
+      return;
+    // Rank 0 writes; a failure there ends every rank with its message.
+    write_collectively(disc.mpi, true, [&]() {
       for (const auto &[t, name] : {std::make_pair(&summary.probes, "probes.csv"),
                                     std::make_pair(&summary.boundaries, "boundaries.csv"),
                                     std::make_pair(&summary.amounts, "amounts.csv")})
-        {
-          write_atomically(par.output.directory + "/" + name, table_csv(*t));
-        }
-    if (Utilities::MPI::this_mpi_process(disc.mpi) == 0 && !par.output.directory.empty())
+        write_atomically(par.output.directory + "/" + name, table_csv(*t));
       for (const auto &[name, t] : summary.direction_tables)
         write_atomically(par.output.directory + "/" + name, direction_table_csv(t));
+    });
   }
 
   template class Reports<2>;

@@ -10,6 +10,7 @@
 #include <deal.II/hp/fe_values.h>
 #include <deal.II/numerics/data_component_interpretation.h>
 
+#include <thrombosim/io/collective.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/vtu_output.h>
@@ -242,27 +243,26 @@ namespace thrombosim
     const unsigned int rank   = Utilities::MPI::this_mpi_process(disc.mpi);
     const unsigned int nranks = Utilities::MPI::n_mpi_processes(disc.mpi);
     const std::string  base   = "solution-" + Utilities::int_to_string(step, 5);
-    {
+    // Every rank its piece, then rank 0 the records; a failure anywhere ends every rank.
+    write_collectively(disc.mpi, false, [&]() {
       std::ostringstream s;
       DataOutBase::write_vtu(patches, names, vector_ranges, flags, s);
       write_atomically(par.output.directory + "/" + base + "." + Utilities::int_to_string(rank, 4) +
                          ".vtu",
                        s.str());
-    }
-    MPI_Barrier(disc.mpi);
-    if (rank == 0)
-      {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < nranks; ++r)
-          pieces.push_back(base + "." + Utilities::int_to_string(r, 4) + ".vtu");
-        std::ostringstream s;
-        DataOutBase::write_pvtu_record(s, pieces, names, vector_ranges, flags);
-        write_atomically(par.output.directory + "/" + base + ".pvtu", s.str());
-        pvd_records.emplace_back(step_data.time, base + ".pvtu");
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, pvd_records);
-        write_atomically(par.output.directory + "/solution.pvd", pvd.str());
-      }
+    });
+    write_collectively(disc.mpi, true, [&]() {
+      std::vector<std::string> pieces;
+      for (unsigned int r = 0; r < nranks; ++r)
+        pieces.push_back(base + "." + Utilities::int_to_string(r, 4) + ".vtu");
+      std::ostringstream s;
+      DataOutBase::write_pvtu_record(s, pieces, names, vector_ranges, flags);
+      write_atomically(par.output.directory + "/" + base + ".pvtu", s.str());
+      pvd_records.emplace_back(step_data.time, base + ".pvtu");
+      std::ostringstream pvd;
+      DataOutBase::write_pvd_record(pvd, pvd_records);
+      write_atomically(par.output.directory + "/solution.pvd", pvd.str());
+    });
   }
 
   template class SolutionWriter<2>;

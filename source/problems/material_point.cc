@@ -213,6 +213,7 @@ namespace thrombosim
       try
         {
           curves.parse(par.load_curves);
+          add_stage_curves(par, curves);
         }
       catch (const InputError &e)
         {
@@ -632,14 +633,13 @@ namespace thrombosim
       TimeStepper stepper(run_time_settings(par, curves));
 
       // The initial state: the loads of t = 0, reactions off.
-      double time = 0.;
+      double time = stepper.time();
       {
         const Loads         l = loads(time, 0.);
         const PointResponse p = solve(time, l);
         record(time, p, l);
       }
 
-      const double start     = par.thrombus.reactions_start;
       unsigned int next_tell = 1;
       try
         {
@@ -649,9 +649,9 @@ namespace thrombosim
               const double t_old = time;
               const double t_new = t_old + dt;
               // The part of the step after the reactions start.
-              const double dt_react = t_new > start ? t_new - std::max(t_old, start) : 0.;
-              const Loads  l        = loads(t_new, dt_react);
-              const std::array<double, 3> saved = lambda;
+              const double                dt_react = reaction_step(par, t_old, t_new);
+              const Loads                 l        = loads(t_new, dt_react);
+              const std::array<double, 3> saved    = lambda;
               try
                 {
                   const PointResponse p = solve(t_new, l);

@@ -13,14 +13,99 @@
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/problems/meshes.h>
+#include <thrombosim/problems/vessel_mesh.h>
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace thrombosim
 {
   using namespace dealii;
+
+  namespace
+  {
+    problems::VesselMesh
+    vessel_geometry(const Parameters::Mesh &m)
+    {
+      problems::VesselMesh g;
+      g.thrombus_radius      = m.vessel.thrombus_radius;
+      g.thrombus_half_length = m.vessel.thrombus_half_length;
+      g.wall_thickness       = m.vessel.wall_thickness;
+      g.wall_half_length     = m.vessel.wall_half_length;
+      g.n_radial_thrombus    = m.vessel.n_radial_thrombus;
+      g.n_radial_wall        = m.vessel.n_radial_wall;
+      g.n_axial_thrombus     = m.vessel.n_axial_thrombus;
+      g.n_axial_wall         = m.vessel.n_axial_wall;
+      g.grading              = m.vessel.grading;
+      g.check();
+      return g;
+    }
+
+    /** The coarse cells a built-in Mesh/Type makes, before building it (0: not known). */
+    double
+    coarse_cells(const Parameters::Mesh &m, const unsigned int dim)
+    {
+      if (m.type == "box")
+        {
+          double n = 1.;
+          for (const unsigned int s : m.box_subdivisions)
+            n *= s;
+          return n;
+        }
+      if (m.type == "annulus")
+        return double(m.radial_cells) * m.axial_cells;
+      if (m.type == "quarter annulus")
+        return 2. * m.radial_cells * m.radial_cells * m.axial_cells;
+      if (m.type == "quarter cylinder")
+        return 3. * m.radial_cells * m.radial_cells * m.axial_cells;
+      if (m.type == "vessel")
+        {
+          const auto  &v    = m.vessel;
+          const double axes = double(v.n_axial_thrombus) + v.n_axial_wall;
+          if (dim == 2)
+            return double(v.n_radial_thrombus) * v.n_axial_thrombus + v.n_radial_wall * axes;
+          return (1.5 * v.n_radial_thrombus * v.n_radial_thrombus) * v.n_axial_thrombus +
+                 4. * v.n_radial_thrombus * v.n_radial_wall * axes;
+        }
+      return 0.;
+    }
+  } // namespace
+
+
+
+  void
+  check_problem_size(const Parameters &par, const double n_coarse)
+  {
+    const unsigned int dim     = par.dim();
+    const double       n_cells = n_coarse * std::pow(2., double(dim * par.mesh.refinements));
+    const unsigned int N       = par.solutes.list.size();
+    const auto         power   = [&](const unsigned int k) { return std::pow(double(k), dim); };
+    const double       n_dofs  = n_cells * (dim * power(par.fe.degree_u) + power(par.fe.degree_p) +
+                                     N * power(par.fe.degree_c));
+    // Matrix entries per row: the neighbourhood of a dof, times the components; the matrix,
+    // its direct factorisation and their indices about six times its values.
+    const double n_components = dim + 1. + N;
+    const double row          = std::pow(2. * par.fe.degree_u + 1., double(dim)) * n_components;
+    const double points       = n_cells * power(par.fe.degree_u + 1);
+    const double bytes =
+      n_dofs * row * 8. * 6. + points * (1000. + (par.thrombus.fibres ? 8000. : 0.));
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    if (par.mesh.check_size && (bytes > 0.8 * memory || n_cells > 2e9))
+      {
+        std::ostringstream s;
+        s << std::setprecision(3) << "Mesh: about " << n_cells << " cells and " << n_dofs
+          << " dofs (Box subdivisions / cells and Global refinements = " << par.mesh.refinements
+          << ") need about " << bytes / 1e9 << " GB; this machine has " << memory / 1e9
+          << " GB (set Mesh/Check size = false to go on regardless)";
+        throw InputError(s.str());
+      }
+  }
+
+
 
   template <int dim>
   void
@@ -29,6 +114,8 @@ namespace thrombosim
     Triangulation<dim> coarse;
     const auto        &m            = par.mesh;
     const bool         axisymmetric = par.axisymmetric;
+    if (m.type != "gmsh")
+      check_problem_size(par, coarse_cells(m, dim));
     if (m.type == "box")
       {
         Point<dim>                p2;
@@ -116,6 +203,8 @@ namespace thrombosim
             coarse.set_manifold(1, CylindricalManifold<dim>(2));
           }
       }
+    else if (m.type == "vessel")
+      problems::make_vessel_mesh<dim>(vessel_geometry(m), coarse);
     else if (m.type == "gmsh")
       {
         std::ifstream in(m.file);
@@ -132,6 +221,8 @@ namespace thrombosim
                              std::to_string(dim) + "D Gmsh mesh: " + exception_summary(e.what()));
           }
       }
+    if (m.type == "gmsh")
+      check_problem_size(par, coarse.n_active_cells());
     if (m.distortion > 0.)
       GridTools::distort_random(m.distortion, coarse, true, 12345u);
     if (axisymmetric)
@@ -141,7 +232,7 @@ namespace thrombosim
                            std::to_string(v[0]));
     // Built-in generators may colour cells (subdivided_hyper_rectangle does): start from
     // material id 0 everywhere; Gmsh meshes keep their physical tags.
-    if (m.type != "gmsh")
+    if (m.type != "gmsh" && m.type != "vessel")
       for (const auto &cell : coarse.active_cell_iterators())
         cell->set_material_id(0);
     for (const auto &box : m.region_boxes)
@@ -157,6 +248,17 @@ namespace thrombosim
     tria.copy_triangulation(coarse);
     if (m.type == "quarter annulus" || m.type == "quarter cylinder")
       tria.set_manifold(1, CylindricalManifold<dim>(2));
+    if constexpr (dim == 3)
+      if (m.type == "vessel")
+        {
+          // The curved faces follow the cylinders on refinement; the core-ring transition
+          // interpolates between them (as make_vessel_mesh set them on the coarse mesh).
+          tria.set_manifold(problems::vessel_ids::cylindrical_manifold,
+                            CylindricalManifold<dim>(2));
+          TransfiniteInterpolationManifold<dim> transfinite;
+          transfinite.initialize(tria);
+          tria.set_manifold(problems::vessel_ids::transfinite_manifold, transfinite);
+        }
     tria.refine_global(m.refinements);
   }
 

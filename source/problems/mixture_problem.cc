@@ -85,6 +85,7 @@ namespace thrombosim
     for (const auto &sol : par.solutes.list)
       names.push_back(sol.name);
     curves.parse(par.load_curves);
+    add_stage_curves(par, curves);
     for (const auto *list : {&par.bc.displacement,
                              &par.bc.pressure,
                              &par.bc.fluid_pressure,
@@ -141,9 +142,33 @@ namespace thrombosim
     check(par.bc.concentration, "Concentration");
     check(par.bc.solute_flux, "Solute flux");
     for (const unsigned int id : par.output.boundary_reports)
-      if (!ids.count(id))
-        throw InputError("Output/Boundary reports: the mesh has no boundary id " +
-                         std::to_string(id));
+      {
+        if (!par.mesh.solid_regions.empty() && id == par.mesh.interface_id)
+          throw InputError("Output/Boundary reports: " + std::to_string(id) +
+                           " is the mixture/solid interface (Mesh/Interface id), which is "
+                           "inside the mesh; only outer boundaries can be reported");
+        if (!ids.count(id))
+          throw InputError("Output/Boundary reports: the mesh has no boundary id " +
+                           std::to_string(id));
+      }
+    // Every solid region must name cells of the mesh.
+    std::set<types::material_id> materials;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        materials.insert(cell->material_id());
+    std::set<types::material_id> all_materials;
+    for (const auto &v : Utilities::MPI::all_gather(
+           mpi, std::vector<types::material_id>(materials.begin(), materials.end())))
+      all_materials.insert(v.begin(), v.end());
+    for (const unsigned int id : par.mesh.solid_regions)
+      if (!all_materials.count(id))
+        {
+          std::string present;
+          for (const auto m : all_materials)
+            present += " " + std::to_string(m);
+          throw InputError("Mesh/Solid regions: no cell has material id " + std::to_string(id) +
+                           " (ids present:" + present + ")");
+        }
   }
 
 
@@ -168,8 +193,8 @@ namespace thrombosim
     jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
 
     std::vector<double> c0;
-    for (const auto &sol : par.solutes.list)
-      c0.push_back(sol.initial);
+    for (unsigned int k = 0; k < disc.n_solutes; ++k)
+      c0.push_back(initial_concentration(k));
     assembler.setup_history(c0);
     set_time(0.);
     step_data.reaction_dt = 0.;
@@ -218,8 +243,8 @@ namespace thrombosim
       std::vector<double> initial(disc.n_components, 0.);
       for (unsigned int k = 0; k < disc.n_solutes; ++k)
         {
-          initial[dim + 1 + k] = par.solutes.list[k].initial;
-          initial[dim] -= material.transport().R_theta_Phi * par.solutes.list[k].initial;
+          initial[dim + 1 + k] = initial_concentration(k);
+          initial[dim] -= material.transport().R_theta_Phi * initial_concentration(k);
         }
       VectorTools::interpolate(disc.mapping,
                                disc.dof_handler,
@@ -230,7 +255,9 @@ namespace thrombosim
       std::vector<types::global_dof_index>                       dofs;
       std::set<std::pair<types::global_dof_index, unsigned int>> corrected;
       for (unsigned int k = 0; k < disc.n_solutes; ++k)
-        for (const auto &[id, value] : par.solutes.list[k].initial_by_region)
+        for (const auto &[id, value] : set_by_stage(k) ?
+                                         std::vector<std::pair<unsigned int, double>>() :
+                                         par.solutes.list[k].initial_by_region)
           for (const auto &cell : disc.dof_handler.active_cell_iterators())
             if (cell->is_locally_owned() && cell->material_id() == id && !disc.is_solid(cell))
               {
@@ -256,6 +283,73 @@ namespace thrombosim
 
 
   template <int dim>
+  bool
+  MixtureProblem<dim>::set_by_stage(const unsigned int k) const
+  {
+    for (const Parameters::Stage &st : par.stages)
+      for (const std::string &name : st.set_solutes)
+        if (name == par.solutes.list[k].name)
+          return true;
+    return false;
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::initial_concentration(const unsigned int k) const
+  {
+    return set_by_stage(k) ? 0. : par.solutes.list[k].initial;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::start_stage(const Parameters::Stage &stage)
+  {
+    log_line("stage " + stage.name + " from t = " + scientific(step_data.time) + " s");
+    if (stage.set_solutes.empty())
+      return;
+    // Each solute the stage sets goes from 0 to its initial (or region) concentration in the
+    // mixture cells, at constant fluid pressure p = p-tilde + R theta Phi sum c.
+    std::vector<types::global_dof_index> dofs;
+    std::set<types::global_dof_index>    done;
+    for (const std::string &name : stage.set_solutes)
+      {
+        const unsigned int k   = bcs.solute_index(name);
+        const auto        &sol = par.solutes.list[k];
+        done.clear();
+        for (const auto &cell : disc.dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() && !disc.is_solid(cell))
+            {
+              double value = sol.initial;
+              for (const auto &[id, v] : sol.initial_by_region)
+                if (cell->material_id() == id)
+                  value = v;
+              const auto &cfe = cell->get_fe();
+              dofs.resize(cfe.n_dofs_per_cell());
+              cell->get_dof_indices(dofs);
+              for (unsigned int i = 0; i < dofs.size(); ++i)
+                if (disc.owned.is_element(dofs[i]) && done.insert(dofs[i]).second)
+                  {
+                    const unsigned int c = cfe.system_to_component_index(i).first;
+                    if (c == dim + 1 + k)
+                      solution[dofs[i]] = value;
+                    else if (c == dim)
+                      solution[dofs[i]] -= material.transport().R_theta_Phi * value;
+                  }
+            }
+      }
+    solution.compress(VectorOperation::insert);
+    solution_ghosted = solution;
+    // The storage terms of the new state: the step after it sees no jump.
+    commit_history();
+  }
+
+
+
+  template <int dim>
   void
   MixtureProblem<dim>::set_time(const double t)
   {
@@ -274,7 +368,7 @@ namespace thrombosim
     step_data.dt = dt;
     set_time(t_new);
     // The part of the step after Thrombus/Reactions start.
-    step_data.reaction_dt = std::max(0., t_new - std::max(t_old, par.thrombus.reactions_start));
+    step_data.reaction_dt = reaction_step(par, t_old, t_new);
   }
 
 
@@ -366,8 +460,116 @@ namespace thrombosim
   {
     if (log.is_open())
       log << s << '\n' << std::flush;
-    if (!quiet && !isatty(STDOUT_FILENO))
-      pcout << s << '\n';
+    if (quiet || Utilities::MPI::this_mpi_process(mpi) != 0)
+      return;
+    // On a terminal the line replaces the progress display, which is redrawn after it.
+    if (tty)
+      std::cout << "\r\033[K" << s << '\n' << progress_text << std::flush;
+    else
+      std::cout << s << '\n' << std::flush;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::log_progress(const std::string &s)
+  {
+    if (log.is_open())
+      log << s << '\n' << std::flush;
+    if (quiet || Utilities::MPI::this_mpi_process(mpi) != 0)
+      return;
+    if (tty)
+      {
+        progress_text = s;
+        std::cout << "\r\033[K" << s << std::flush;
+      }
+    else
+      std::cout << s << '\n' << std::flush;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::end_progress()
+  {
+    if (tty && !progress_text.empty() && !quiet && Utilities::MPI::this_mpi_process(mpi) == 0)
+      std::cout << '\n' << std::flush;
+    progress_text.clear();
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::check_step_count(const TimeStepper::Settings &ts) const
+  {
+    // The fewest steps the run can take: every segment at its largest step, every must-point.
+    double n = ts.must_points.size(), covered = 0.;
+    for (const auto &g : ts.segments)
+      {
+        n += (g.end - g.start) / g.max_step;
+        covered += g.end - g.start;
+      }
+    n += std::max(0., ts.end_time - ts.start_time - covered) / ts.max_step;
+    if (n > double(par.time.max_steps))
+      throw InputError("Time/Maximum steps = " + std::to_string(par.time.max_steps) +
+                       ": this run needs at least " + scientific(n) +
+                       " steps (End time, Maximum step, Must points, Stages)");
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::remaining_wall_time(const TimeStepper::Settings &ts,
+                                           const double                 dt_next,
+                                           const double                 seconds_per_step) const
+  {
+    // Steps left if the step grows by the growth factor up to the largest step between the
+    // must-points ahead and restarts from the initial step at each (cuts ignored), times the
+    // wall time a step has taken so far.
+    const double g         = ts.growth;
+    const auto   steps_for = [&](const double L, const double dt0, const double M) {
+      if (L <= 0.)
+        return 0.;
+      if (g > 1. + 1e-12 && dt0 < M)
+        {
+          const double n_grow  = std::ceil(std::log(M / dt0) / std::log(g));
+          const double covered = dt0 * (std::pow(g, n_grow) - 1.) / (g - 1.);
+          return covered >= L ? std::ceil(std::log(1. + L * (g - 1.) / dt0) / std::log(g)) :
+                                  n_grow + std::ceil((L - covered) / M);
+        }
+      return std::ceil(L / std::max(dt0, 1e-300));
+    };
+    std::vector<double> ahead;
+    for (const double m : ts.must_points)
+      if (m > step_data.time && m < ts.end_time)
+        ahead.push_back(m);
+    for (const auto &seg : ts.segments)
+      for (const double m : {seg.start, seg.end})
+        if (m > step_data.time && m < ts.end_time)
+          ahead.push_back(m);
+    ahead.push_back(ts.end_time);
+    std::sort(ahead.begin(), ahead.end());
+    double steps = 0., from = step_data.time, dt0 = dt_next;
+    for (const double m : ahead)
+      {
+        if (m <= from)
+          continue;
+        double M = ts.max_step;
+        for (const auto &seg : ts.segments)
+          if (from >= seg.start && from < seg.end)
+            M = seg.max_step;
+        steps += steps_for(m - from, std::min(dt0, M), M);
+        from = m;
+        dt0  = ts.reset_at_must_points ? ts.initial_step : M;
+        for (const auto &seg : ts.segments)
+          if (std::abs(m - seg.start) <= 1e-12 * std::max(1., std::abs(m)))
+            dt0 = seg.initial_step;
+      }
+    return std::max(0., steps) * seconds_per_step;
   }
 
 
@@ -378,15 +580,38 @@ namespace thrombosim
   {
     Timer      timer;
     const bool root = Utilities::MPI::this_mpi_process(mpi) == 0;
+    tty             = root && !quiet && par.output.progress && isatty(STDOUT_FILENO);
+    // A run that ends by an exception leaves the terminal's progress line finished first.
+    struct ProgressGuard
+    {
+      MixtureProblem *problem;
+      ~ProgressGuard()
+      {
+        problem->end_progress();
+      }
+    } guard{this};
     if (!par.output.directory.empty())
       {
+        // Rank 0 makes the folder; every rank learns whether it could, so that a failure
+        // ends all of them with the same message (and none waits in a barrier).
+        std::string failure;
         if (root)
-          {
-            make_directory(par.output.directory);
-            write_atomically(par.output.directory + "/parameters.prm", prm_text);
-            log.open(par.output.directory + "/log.txt");
-          }
-        MPI_Barrier(mpi);
+          try
+            {
+              make_directory(par.output.directory);
+              write_atomically(par.output.directory + "/parameters.prm", prm_text);
+              log.open(par.output.directory + "/log.txt");
+              if (!log)
+                throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
+                                 "/log.txt'");
+            }
+          catch (const std::exception &e)
+            {
+              failure = e.what();
+            }
+        failure = Utilities::MPI::broadcast(mpi, failure, 0);
+        if (!failure.empty())
+          throw InputError(failure);
       }
     log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
@@ -397,16 +622,30 @@ namespace thrombosim
     TimeStepper                 stepper(ts);
 
     step_data.dt = ts.initial_step;
-    set_time(0.);
+    set_time(ts.start_time);
     step_data.reaction_dt = 0.;
     solution_ghosted      = solution;
+    // The stages, in order: each starts when the time reaches its start.
+    std::size_t next_stage   = 0;
+    double      stage_start  = ts.start_time;
+    const auto  start_stages = [&]() {
+      while (next_stage < par.stages.size() &&
+             step_data.time >= stage_start - 1e-12 * std::max(1., std::abs(stage_start)))
+        {
+          start_stage(par.stages[next_stage]);
+          stage_start += par.stages[next_stage].duration;
+          ++next_stage;
+        }
+    };
+    start_stages();
     reports->record(solution, solution_ghosted, step_data);
     writer.write(0, solution_ghosted, step_data);
 
-    unsigned int step = 0;
-    const bool   tty  = root && !quiet && par.output.progress && isatty(STDOUT_FILENO);
+    check_step_count(ts);
+    unsigned int step = 0, cuts = 0;
     while (!stepper.finished())
       {
+        start_stages();
         const double dt    = stepper.next_step();
         const double t_old = step_data.time;
         set_step(t_old, t_old + dt, dt);
@@ -425,6 +664,7 @@ namespace thrombosim
             stepper.accept(its);
             set_time(stepper.time());
             ++step;
+            cuts = 0;
             summary.newton_iterations += its;
             summary.newton.push_back(hist);
             // before the commit: the reactions need the old state
@@ -432,37 +672,45 @@ namespace thrombosim
             commit_history();
             if (step % par.output.vtu_every == 0 || stepper.at_must_point() || stepper.finished())
               writer.write(step, solution_ghosted, step_data);
-            const double elapsed = timer.wall_time();
-            const double eta =
-              elapsed / std::max(step_data.time, 1e-300) * (par.time.end_time - step_data.time);
+            const double       elapsed = timer.wall_time();
+            const double       eta = remaining_wall_time(ts, stepper.next_step(), elapsed / step);
             std::ostringstream s;
             s << "step " << std::setw(5) << step << "  t = " << scientific(step_data.time)
               << " s  dt = " << scientific(dt) << " s  Newton " << its << "  elapsed " << std::fixed
               << std::setprecision(1) << elapsed << " s  ETA " << eta << " s";
-            if (tty)
-              std::cout << '\r' << s.str() << "   " << std::flush;
-            log_line(s.str());
+            log_progress(s.str());
             if (!history_report.empty() && log.is_open())
               log << "  " << history_report << '\n';
+            if (step >= par.time.max_steps && !stepper.finished())
+              throw InputError("Time/Maximum steps = " + std::to_string(par.time.max_steps) +
+                               " reached at t = " + scientific(step_data.time) + " s of " +
+                               scientific(par.time.end_time) + " s");
           }
         catch (const PhysicsError &e)
           {
             ++summary.failed_steps;
+            ++cuts;
             solution         = saved;
             solution_ghosted = solution;
             set_time(t_old);
             log_line("step failed at t = " + scientific(t_old + dt) + " (dt = " + scientific(dt) +
                      "): " + e.what() + "; cutting the step");
+            if (cuts == 3)
+              log_line(
+                "  3 cuts in a row have not helped: a failure that does not go away with a "
+                "smaller step comes from a load applied at once (ramp it with a load curve, or a "
+                "stage), too few Newton iterations (Newton/Max iterations = " +
+                std::to_string(par.newton.max_iterations) +
+                ") or an inadmissible target (a prescribed state the material cannot take)");
             if (!stepper.reject())
               throw PhysicsError("cannot continue at t = " + scientific(t_old) + ": " + e.what() +
                                  " even with the minimum step " + scientific(par.time.min_step) +
                                  " s");
           }
       }
-    if (tty)
-      std::cout << '\n';
     summary.steps        = step;
     summary.wall_seconds = timer.wall_time();
+    end_progress();
     log_line("done: " + std::to_string(step) + " steps, " +
              std::to_string(summary.newton_iterations) + " Newton iterations, " +
              std::to_string(summary.failed_steps) + " failed steps, " +

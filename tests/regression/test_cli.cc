@@ -813,3 +813,89 @@ TEST(MaterialPointFiles, RowsAppendedAsComputed)
             std::to_string(rows.size() - 1));
   EXPECT_EQ(read_csv_rows((d / "done" / "point_collagen.csv").string()).size(), rows.size());
 }
+
+// Requirement (issue 9): a mesh too large for the machine is refused before it is built, with
+// one line naming the mesh, instead of an abort inside p4est or bad_alloc; `timeout` bounds it.
+TEST(BadInput, MeshTooLargeIsRefusedFast)
+{
+  const fs::path d = scratch("huge");
+  write(d / "refined.prm",
+        std::string(small_case) + "subsection Mesh\n  set Global refinements = 10\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "refined.prm").string(), d, "timeout 60 "),
+                         {"Mesh:", "GB", "Check size"});
+  write(d / "subdivided.prm",
+        std::string(small_case) + "subsection Mesh\n  set Box subdivisions = 1e9, 1, 1\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "subdivided.prm").string(), d, "timeout 60 "),
+                         {"Mesh:", "cells"});
+  write(d / "cube.prm",
+        std::string(small_case) + "subsection Mesh\n  set Box subdivisions = 200, 200, 200\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "cube.prm").string(), d, "timeout 60 "),
+                         {"Mesh:", "GB"});
+}
+
+// Requirement (issue 9): a run that would need more than Time/Maximum steps is refused at
+// once (End time = 1e300 ran forever), and the size of the problem is printed first.
+TEST(BadInput, EndlessRunIsRefused)
+{
+  const fs::path d = scratch("endless");
+  write(d / "case.prm", std::string(small_case) + "subsection Time\n  set End time = 1e300\nend\n");
+  expect_one_clear_error(run_cli("run " + (d / "case.prm").string() + " -o " + (d / "out").string(),
+                                 d,
+                                 "timeout 60 "),
+                         {"Time/Maximum steps", "needs at least"});
+  write(d / "ok.prm", small_case);
+  const Result r = run_cli("run " + (d / "ok.prm").string() + " -o " + (d / "out2").string(), d);
+  EXPECT_EQ(r.status, 0);
+  const std::string out = read_text((d / "stdout.txt").string());
+  EXPECT_NE(out.find("cells"), std::string::npos) << out;
+  EXPECT_NE(out.find("dofs"), std::string::npos) << out;
+}
+
+// Requirement (issue 9): solid regions must name cells, and the mixture/solid interface is
+// not a boundary that can be reported.
+TEST(BadInput, SolidRegionsAndInterfaceReports)
+{
+  const fs::path    d = scratch("regions");
+  const std::string base =
+    std::string(small_case) + "subsection Mesh\n  set Region boxes = 1: 0 1 0 1 0.5 1\n";
+  write(d / "none.prm", base + "  set Solid regions = 7\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "none.prm").string(), d),
+                         {"Mesh/Solid regions", "7"});
+  write(d / "iface.prm",
+        base + "  set Solid regions = 1\nend\nsubsection Output\n  set Boundary reports = "
+               "100\nend\n");
+  expect_one_clear_error(run_cli("check " + (d / "iface.prm").string(), d),
+                         {"Output/Boundary reports", "interface"});
+}
+
+// Requirement (issue 9): a step load that no cut can help says so after three cuts, and the
+// run ends with one clear line (exit 3) rather than a silent series of cuts.
+TEST(BadInput, UselessCutsAreExplained)
+{
+  const fs::path d = scratch("cuts");
+  write(d / "case.prm",
+        std::string(small_case) +
+          "subsection Newton\n  set Max iterations = 1\nend\nsubsection Time\n  set Minimum "
+          "step = 0.05\nend\n");
+  const Result r = run_cli("run " + (d / "case.prm").string() + " -o " + (d / "out").string(), d);
+  EXPECT_EQ(r.status, 3) << r.err;
+  const std::string log = read_text((d / "out" / "log.txt").string());
+  EXPECT_NE(log.find("3 cuts in a row have not helped"), std::string::npos);
+  EXPECT_NE(log.find("Newton/Max iterations = 1"), std::string::npos);
+}
+
+// Requirement (issue 9): on two ranks an unwritable output directory ends both ranks with the
+// same one-line message (rank 1 used to wait in MPI_Barrier for ever); `timeout` bounds it.
+TEST(BadInput, UnwritableOutputOnTwoRanks)
+{
+  const fs::path d = scratch("np2-unwritable");
+  write(d / "case.prm", small_case);
+  const Result r = run_cli("run " + (d / "case.prm").string() + " -o /proc/self/nothing",
+                           d,
+                           "env -i PATH=/usr/bin:/bin OMPI_ALLOW_RUN_AS_ROOT=1 "
+                           "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+                           "timeout 120 mpirun -np 2 ");
+  EXPECT_NE(r.status, 124) << "timed out: a rank hung";
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("Output/Directory"), std::string::npos) << r.err;
+}

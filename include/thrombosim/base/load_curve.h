@@ -45,6 +45,10 @@ namespace thrombosim
     void
     parse(const std::string &text);
 
+    /** Adds the curve @p name; throws InputError if a curve of that name exists. */
+    void
+    add(const std::string &name, const LoadCurve &curve);
+
     /** The curve called @p name; "" and "none" mean the constant 1. */
     const LoadCurve &
     get(const std::string &name) const;

@@ -26,7 +26,20 @@ namespace thrombosim
       unsigned int        easy_iterations = 4;
       std::vector<double> must_points;
       /** Restart from the initial step after each must-point (loads change there). */
-      bool reset_at_must_points = false;
+      bool reset_at_must_points = true;
+      /**
+       * Intervals with their own step limits (the stages of a run), from @p start to the next
+       * segment's start: the step restarts from @p initial_step at @p start and stays at most
+       * @p max_step. Outside every segment the limits above hold.
+       */
+      struct Segment
+      {
+        double start        = 0.;
+        double end          = 0.;
+        double initial_step = 0.;
+        double max_step     = 0.;
+      };
+      std::vector<Segment> segments;
     };
 
     explicit TimeStepper(const Settings &settings);
@@ -68,5 +81,10 @@ namespace thrombosim
 
     double
     next_must_point() const;
+    /** The segment that holds time @p t (the step's start), or null. */
+    const Settings::Segment *
+    segment_at(const double t) const;
+    double
+    max_step_at(const double t) const;
   };
 } // namespace thrombosim

@@ -30,9 +30,22 @@ namespace thrombosim
   material_settings(const Parameters &p);
 
   /**
-   * The steps of a run: the Time section of @p p, with every breakpoint of @p curves and, with
-   * fibres, the start of the reactions as must-points.
+   * The steps of a run: from the start of the first stage (Parameters::start_time()) to
+   * Time/End time, each stage with its own step limits, the Time section after them; every
+   * breakpoint of @p curves, every stage boundary and, with fibres, the start of the
+   * reactions are must-points.
    */
   TimeStepper::Settings
   run_time_settings(const Parameters &p, const LoadCurveRegistry &curves);
+
+  /** Adds the load curves the stages define (ramps and switches) to @p curves. */
+  void
+  add_stage_curves(const Parameters &p, LoadCurveRegistry &curves);
+
+  /**
+   * The part of the step t_old -> t_new in which the reactions act: the stages marked
+   * 'reactions' and every time after Thrombus/Reactions start (t >= 0 with stages).
+   */
+  double
+  reaction_step(const Parameters &p, const double t_old, const double t_new);
 } // namespace thrombosim

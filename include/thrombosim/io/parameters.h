@@ -52,14 +52,25 @@ namespace thrombosim
       unsigned int              radial_cells = 4;
       unsigned int              axial_cells  = 4;
       unsigned int              refinements  = 0;
-      double                    distortion   = 0.;
+      /** Refuse a mesh whose estimated memory exceeds the machine's (Mesh/Check size). */
+      bool   check_size = true;
+      double distortion = 0.;
       /** Material ids set by box: (id, lower corner, upper corner), applied to cell centres. */
       struct RegionBox
       {
         unsigned int          id = 0;
         std::array<double, 3> lo{{0., 0., 0.}}, hi{{0., 0., 0.}};
       };
-      std::vector<RegionBox>    region_boxes;
+      std::vector<RegionBox> region_boxes;
+      /** Mesh/Vessel: the occlusive thrombus in its vein (problems/vessel_mesh.h). */
+      struct Vessel
+      {
+        double       thrombus_radius = 0., thrombus_half_length = 0.;
+        double       wall_thickness = 0., wall_half_length = 0.;
+        unsigned int n_radial_thrombus = 0, n_radial_wall = 0;
+        unsigned int n_axial_thrombus = 0, n_axial_wall = 0;
+        double       grading = 1.;
+      } vessel;
       std::vector<unsigned int> solid_regions;      // material ids with u only (a vessel wall)
       unsigned int              interface_id = 100; // names the mixture/solid interface
     } mesh;
@@ -169,7 +180,39 @@ namespace thrombosim
       unsigned int        easy_iterations = 4;
       std::vector<double> must_points;
       bool                reset_at_must_points = true;
+      unsigned long       max_steps            = 0; // a run that needs more is refused
     } time;
+
+    /**
+     * One stage before the evolution (MODEL.md section 7: blood pressure, platelets,
+     * perfusion): the stages run one after the other before t = 0, so that the evolution
+     * starts at t = 0 (day 0). Reactions are off in a stage unless it says otherwise.
+     */
+    struct Stage
+    {
+      std::string name;
+      double      duration     = 0.; // s
+      double      initial_step = 0.; // s; 0: Time/Initial step
+      double      max_step     = 0.; // s; 0: Time/Maximum step
+      /** Load curves the stage defines: 0 before it, ramped to 1 over the time given, held. */
+      std::vector<std::pair<std::string, double>> ramps;
+      /** Load curves the stage defines as switched on (0 -> 1) at its start. */
+      std::vector<std::string> switch_on;
+      /** Solutes set to their initial concentration in the mixture at the stage start. */
+      std::vector<std::string> set_solutes;
+      bool                     reactions = false;
+    };
+    std::vector<Stage> stages;
+
+    /** When the first stage starts: minus the sum of the stage durations (0 without). */
+    double
+    start_time() const
+    {
+      double t = 0.;
+      for (const Stage &s : stages)
+        t -= s.duration;
+      return t;
+    }
 
     struct Newton
     {

@@ -13,7 +13,17 @@ namespace thrombosim
 {
   struct Parameters;
 
-  /** The mesh of @p par's Mesh section in @p tria. Throws InputError on a malformed mesh. */
+  /**
+   * Refuses (InputError) a problem of @p n_coarse coarse cells refined as @p par says whose
+   * estimated memory exceeds this machine's, unless Mesh/Check size is false.
+   */
+  void
+  check_problem_size(const Parameters &par, const double n_coarse);
+
+  /**
+   * The mesh of @p par's Mesh section in @p tria. Throws InputError on a malformed mesh or
+   * one too large for the machine (check_problem_size).
+   */
   template <int dim>
   void
   make_mesh(const Parameters &par, dealii::parallel::distributed::Triangulation<dim> &tria);

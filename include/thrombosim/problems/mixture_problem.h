@@ -23,6 +23,7 @@
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/load_curve.h>
+#include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
 #include <thrombosim/io/vtu_output.h>
@@ -124,9 +125,34 @@ namespace thrombosim
     check_boundary_ids() const;
     void
     set_initial_state();
+    /** Solute @p k is set by a stage (0 before it). */
+    bool
+    set_by_stage(const unsigned int k) const;
+    double
+    initial_concentration(const unsigned int k) const;
+    /** The actions of a stage at its start (solutes it sets). */
+    void
+    start_stage(const Parameters::Stage &stage);
     void
     commit_history();
+    /** A line of the log; also on the console (over the progress display on a terminal). */
     void
     log_line(const std::string &s);
+    /** A step's line: the progress display on a terminal, a console line otherwise. */
+    void
+    log_progress(const std::string &s);
+    void
+    end_progress();
+    /** Refuses (InputError) a run that needs more than Time/Maximum steps. */
+    void
+    check_step_count(const TimeStepper::Settings &ts) const;
+    /** The estimated wall time left [s]. */
+    double
+    remaining_wall_time(const TimeStepper::Settings &ts,
+                        const double                 dt_next,
+                        const double                 seconds_per_step) const;
+    /** Progress on a terminal (rank 0, not quiet, Output/Progress). */
+    bool        tty = false;
+    std::string progress_text;
   };
 } // namespace thrombosim

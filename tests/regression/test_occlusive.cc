@@ -1,0 +1,208 @@
+// The occlusive venous thrombus (examples/thrombus, MODEL.md sections 7 and 8) on a coarse
+// mesh with one-day steps: the stages equilibrate with the reactions off, and every statement
+// of MODEL.md section 8 about the thrombus is checked on the computed fields. Where the model
+// does not show a statement of the paper, the test asserts what it shows (doc/thrombus.md).
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/materials/microsphere.h>
+#include <thrombosim/thrombosim.h>
+
+#include "../test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+using namespace thrombosim;
+using namespace thrombosim::testing;
+
+namespace
+{
+  constexpr double day      = 86400.;
+  constexpr double c_blood  = 2.5e-3;   // nmol/mm^3, Table 1
+  constexpr double c_wall   = 1e-8;     // nmol/mm^3, Table 1
+  constexpr double c0_pl    = 1.875e-4; // nmol/mm^3, Table 1
+  constexpr double rho0     = 2.;       // ug/mm^3
+  constexpr double p_b      = 1.333e-3; // MPa
+  constexpr double RthetaPh = 8.314e-6 * 310.;
+
+  std::vector<std::string>
+  coarse()
+  {
+    return {"Mesh/Vessel/Thrombus radial cells=4",
+            "Mesh/Vessel/Wall radial cells=1",
+            "Mesh/Vessel/Thrombus axial cells=4",
+            "Mesh/Vessel/Wall axial cells=2",
+            "Time/Maximum step=86400",
+            "Output/Probes=axis: 0 0; mid: 0.3 0; near_wall: 0.55 0; loc3: 0.57 0; "
+            "blood: 0.3 2; end: 0.3 1.9"};
+  }
+
+  /** One run of the coarse thrombus, shared by the tests. */
+  const RunSummary &
+  thrombus()
+  {
+    static std::unique_ptr<RunSummary> s;
+    if (!s)
+      s = std::make_unique<RunSummary>(
+        run(quiet_options(source_dir() + "/examples/thrombus/thrombus.prm", false, coarse())));
+    return *s;
+  }
+
+  std::size_t
+  row_at(const Table &t, const double time)
+  {
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+      if (std::abs(t.rows[i][0] - time) < std::abs(t.rows[best][0] - time))
+        best = i;
+    EXPECT_NEAR(t.rows[best][0], time, 1e-6 * std::max(1., std::abs(time)));
+    return best;
+  }
+
+  double
+  probe(const double time, const std::string &column)
+  {
+    const Table &t = thrombus().probes;
+    return t.at(row_at(t, time), column);
+  }
+} // namespace
+
+// Requirement: each stage before day 0 equilibrates (the pore pressure decays to the bath's,
+// p-tilde = -R theta Phi sum c* = 0 while no solute is in the bath), the perfusion sets
+// c^pl = c0^pl at constant fluid pressure, and no reaction acts in the stages.
+TEST(OcclusiveThrombus, StagesEquilibrateWithoutReactions)
+{
+  const Table &t    = thrombus().probes;
+  double       peak = 0.;
+  for (const auto &r : t.rows)
+    if (r[0] < -2100. + 1e-6)
+      peak = std::max(peak, std::abs(r[t.column("axis_p")]));
+  // The consolidation time is ~70 s and each stage lasts 2000 s: the pressure has gone.
+  EXPECT_GT(peak, 1e-3 * p_b);
+  for (const double end : {-2100., -100.})
+    for (const char *c : {"axis_p", "mid_p", "near_wall_p", "end_p"})
+      EXPECT_LT(std::abs(probe(end, c)), 1e-6 * p_b) << c << " at t = " << end;
+  for (const char *pnt : {"axis", "near_wall", "end"})
+    {
+      const std::string p = pnt;
+      EXPECT_NEAR(probe(0., p + "_pl"), c0_pl, 1e-12);
+      EXPECT_NEAR(probe(0., p + "_p"), -RthetaPh * c0_pl, 1e-6 * p_b);
+      // no lysis, no deposition before day 0
+      EXPECT_NEAR(probe(0., p + "_rho_f"), rho0, 1e-13);
+      EXPECT_NEAR(probe(0., p + "_rho_c"), 0., 1e-15);
+      EXPECT_NEAR(probe(-100., p + "_pl"), 0., 1e-15);
+    }
+}
+
+// Requirement (MODEL.md section 8): plasmin(ogen) from the blood fills the thrombus; the
+// 3-h gradient is as small as the scale estimate L^2/d ~ 26 min says (the paper's visible
+// gradient at 3 h is not reproduced with Table 1's d^pl; reported in doc/thrombus.md).
+TEST(OcclusiveThrombus, PlasminFillsTheThrombus)
+{
+  const double deficit_3h = 1. - probe(0.125 * day, "axis_pl") / c_blood;
+  std::cout << "plasmin(ogen) deficit at the centre after 3 h: " << deficit_3h << '\n';
+  EXPECT_GE(deficit_3h, 0.);
+  EXPECT_LT(deficit_3h, 1e-3);
+  for (const char *c : {"axis_pl", "mid_pl", "near_wall_pl", "end_pl"})
+    EXPECT_NEAR(probe(7. * day, c) / c_blood, 1., 1e-6) << c;
+}
+
+// Requirement (MODEL.md section 8): (myo)fibroblasts enter from the wall only after day 7;
+// at day 14 they are mostly near the wall, by day 28 substantially inside, by day 56
+// everywhere but at the blood surfaces.
+TEST(OcclusiveThrombus, FibroblastsInvadeFromTheWall)
+{
+  for (const auto &r : thrombus().probes.rows)
+    if (r[0] <= 7. * day * (1. + 1e-12))
+      for (const char *c : {"axis_fb", "mid_fb", "near_wall_fb"})
+        EXPECT_EQ(r[thrombus().probes.column(c)], 0.) << c << " at t = " << r[0];
+  const double wall14 = probe(14. * day, "near_wall_fb"), axis14 = probe(14. * day, "axis_fb");
+  EXPECT_GT(wall14, 5. * axis14);
+  EXPECT_GT(probe(14. * day, "mid_fb"), axis14);
+  EXPECT_GT(probe(28. * day, "axis_fb"), 0.4 * c_wall);
+  EXPECT_GT(probe(56. * day, "axis_fb"), 0.8 * c_wall);
+  EXPECT_EQ(probe(56. * day, "blood_fb"), 0.);
+  EXPECT_LT(probe(56. * day, "end_fb"), probe(56. * day, "mid_fb"));
+}
+
+// Requirement (MODEL.md section 8): fibrin falls nearly homogeneously toward 0 at 56 days,
+// at the rate of its time scale tau^f = 1/(k0^f c^pl) = 23 days at blood plasmin(ogen)
+// (gamma = 1, so compaction (IV < 1) slows it a little).
+TEST(OcclusiveThrombus, FibrinFallsHomogeneously)
+{
+  const double tau_f = 1. / (2.0e-4 * c_blood);
+  for (const double d : {14., 28., 56.})
+    {
+      std::vector<double> v;
+      for (const char *c : {"axis_rho_f", "mid_rho_f", "near_wall_rho_f", "end_rho_f"})
+        v.push_back(probe(d * day, c));
+      const double lo = *std::min_element(v.begin(), v.end());
+      const double hi = *std::max_element(v.begin(), v.end());
+      EXPECT_LT((hi - lo) / lo, 0.15) << "day " << d;
+      // Never faster than at IV = 1 from day 0 with c^pl = c_blood throughout.
+      EXPECT_GE(lo, rho0 * std::exp(-d * day / tau_f) * (1. - 1e-3)) << "day " << d;
+    }
+  EXPECT_LT(probe(56. * day, "mid_rho_f"), 0.15 * rho0);
+}
+
+// Requirement (MODEL.md section 8): collagen follows the fibroblasts: a radial gradient at
+// 14 days, gone by 28 and 56 days.
+TEST(OcclusiveThrombus, CollagenFollowsTheFibroblasts)
+{
+  EXPECT_GT(probe(14. * day, "near_wall_rho_c"), 3. * probe(14. * day, "axis_rho_c"));
+  for (const double d : {28., 56.})
+    EXPECT_LT(probe(d * day, "near_wall_rho_c") / probe(d * day, "axis_rho_c"), 1.15)
+      << "day " << d;
+  EXPECT_NEAR(probe(56. * day, "axis_rho_c"), rho0, 0.02 * rho0);
+}
+
+// Requirement (MODEL.md section 8): at 14 days near the wall collagen lies axially and
+// circumferentially more than radially. In the axisymmetric embedding the microsphere's
+// components are (r, z, theta).
+TEST(OcclusiveThrombus, CollagenAnisotropyNearTheWall)
+{
+  const auto &rule = materials::microsphere_rule();
+  const auto  axis = [&](const unsigned int a) {
+    unsigned int best = 0;
+    for (unsigned int b = 0; b < rule.directions.size(); ++b)
+      if (std::abs(rule.directions[b][a]) > std::abs(rule.directions[best][a]))
+        best = b;
+    return best;
+  };
+  const Table *t = nullptr;
+  for (const auto &[name, table] : thrombus().direction_tables)
+    if (name == "probe_loc3_collagen.csv")
+      t = &table;
+  ASSERT_NE(t, nullptr);
+  const auto  &row    = t->rows[row_at(*t, 14. * day)];
+  const double radial = row[1 + axis(0)], axial = row[1 + axis(1)], hoop = row[1 + axis(2)];
+  std::cout << "collagen at loc3, day 14: radial " << radial << ", axial " << axial
+            << ", circumferential " << hoop << '\n';
+  EXPECT_GT(axial, radial);
+  EXPECT_GT(hoop, radial);
+}
+
+// Requirement (MODEL.md section 8): blood pressure and platelet contraction compact the ends
+// early; from day 14 collagen deposition compacts the whole thrombus.
+TEST(OcclusiveThrombus, Compaction)
+{
+  // At day 0 the thrombus end is compacted, the mid-plane hardly.
+  EXPECT_LT(probe(0., "end_J"), 0.99);
+  EXPECT_GT(probe(0., "axis_J"), probe(0., "end_J"));
+  EXPECT_LT(probe(0., "blood_uz"), 0.);
+  // The volume falls from day 14 on, and by more than 5 % by day 56; the mid-plane compacts.
+  const Table &a     = thrombus().amounts;
+  const double v0    = a.at(row_at(a, 0.), "mixture_volume");
+  double       v_old = a.at(row_at(a, 14. * day), "mixture_volume");
+  EXPECT_LT(v_old, v0);
+  for (const auto &r : a.rows)
+    if (r[0] > 14. * day)
+      {
+        EXPECT_LE(r[a.column("mixture_volume")], v_old * (1. + 1e-9)) << "t = " << r[0];
+        v_old = r[a.column("mixture_volume")];
+      }
+  EXPECT_LT(a.at(row_at(a, 56. * day), "mixture_volume"), 0.95 * v0);
+  EXPECT_LT(probe(56. * day, "axis_J"), probe(7. * day, "axis_J") - 0.02);
+}
