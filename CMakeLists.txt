@@ -83,6 +83,8 @@ thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
 # The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
 thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
   tests/unit/test_vessel_mesh.cc)
+# The wall in the FE problem: closed-form tube, locking, Jacobian, Newton (issue 11).
+thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

@@ -40,6 +40,9 @@ namespace thrombosim
   {
     solid_ids =
       std::set<types::material_id>(par.mesh.solid_regions.begin(), par.mesh.solid_regions.end());
+    wall_space = par.solid_region.formulation == Parameters::SolidRegion::Formulation::three_field ?
+                   assembly::default_dilatation_space(par.fe.degree_u) :
+                   assembly::DilatationSpace::pointwise;
     {
       const FE_Q<dim> fe_u(par.fe.degree_u), fe_p(par.fe.degree_p), fe_c(par.fe.degree_c);
       std::vector<const FiniteElement<dim> *> elements       = {&fe_u, &fe_p};

@@ -110,6 +110,10 @@ namespace thrombosim
   void
   MixtureAssembler<dim>::setup_history(const std::vector<double> &initial_concentrations)
   {
+    // The wall kernel: once per run, after the discretisation has chosen its space.
+    if (material.decoupled_wall() != nullptr)
+      wall_kernel = std::make_unique<const assembly::WallCell<dim>>(*material.decoupled_wall(),
+                                                                    disc.wall_space);
     for (const auto &cell : disc.tria.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -263,6 +267,19 @@ namespace thrombosim
     for (unsigned int i = 0; i < n; ++i)
       comp[i] = cfe.system_to_component_index(i).first;
 
+    if (is_wall(cell))
+      {
+        // The venous wall: the condensed kernel's internal force r = dPi/du (this rhs holds
+        // -R) and its exact tangent.
+        evaluate_wall_cell(cell, fv, state_ghosted, with_matrix);
+        const assembly::WallCellResult &wr = wall_scratch.result;
+        for (unsigned int i = 0; i < n; ++i)
+          cell_rhs(i) -= wr.residual(i);
+        if (with_matrix)
+          cell_matrix.add(1., wr.tangent);
+        return;
+      }
+
     const auto hist = history.get_data(cell);
     for (unsigned int q = 0; q < nq; ++q)
       {
@@ -319,6 +336,45 @@ namespace thrombosim
         if (with_matrix)
           add_point_matrix(n, nx, no, R, w, step.dt, cell_matrix);
       }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::evaluate_wall_cell(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const FEValues<dim>                                  &fv,
+    const Vector                                         &state_ghosted,
+    const bool                                            with_tangent)
+  {
+    WallScratch       &ws = wall_scratch;
+    const auto        &fe = cell->get_fe();
+    const unsigned int n  = fe.n_dofs_per_cell();
+    ws.u_dofs.resize(n);
+    ws.u_values.resize(n);
+    ws.dof_values.reinit(n);
+    cell->get_dof_values(state_ghosted, ws.dof_values);
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        Assert(fe.system_to_component_index(j).first < dim,
+               ExcMessage("a dof of a solid cell that is not a displacement dof"));
+        ws.u_dofs[j]   = j;
+        ws.u_values[j] = ws.dof_values(j);
+      }
+    assembly::fill_wall_cell_data(fv, ws.u_dofs, ws.u_values, disc.axisymmetric, ws.data);
+    wall_kernel->evaluate(ws.data, ws.result, with_tangent);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureAssembler<dim>::set_wall_stress(const unsigned int q, physics::PointEvaluation &e) const
+  {
+    const Tensor<2, 3> F_inv = invert(e.F);
+    e.S =
+      symmetrize(e.J * (F_inv * Tensor<2, 3>(wall_scratch.result.cauchy[q]) * transpose(F_inv)));
   }
 
 

@@ -237,6 +237,39 @@ namespace thrombosim
             Double(0, inf),
             "Lame parameter of the solid-only regions [MPa] (compressible neo-Hookean; the "
             "paper's nearly incompressible wall needs the locking-free wall of a later issue).");
+    declare(prm,
+            "Law",
+            "neo-Hookean",
+            Selection("neo-Hookean|decoupled neo-Hookean"),
+            "The solid-only regions' law. neo-Hookean: the compressible law with mu and lambda "
+            "(eq. 8). decoupled neo-Hookean: the venous wall of MODEL.md section 7, "
+            "W = G/2 (J^-2/3 I1 - 3) + K/2 (ln J)^2 of F F^z with the axial prestretch F^z, "
+            "with Shear modulus, Bulk modulus, Axial prestretch and Formulation.");
+    declare(prm,
+            "Shear modulus",
+            "0.1",
+            Double(0, inf),
+            "G of the decoupled neo-Hookean wall [MPa], > 0 (Table 1 wall: 0.1).");
+    declare(prm,
+            "Bulk modulus",
+            "1000",
+            Double(0, inf),
+            "K of the decoupled neo-Hookean wall [MPa], > 0 (Table 1 wall: 1000, K/G = 1e4).");
+    declare(prm,
+            "Axial prestretch",
+            "1.0",
+            Double(0.1, 10),
+            "lambda^z of the decoupled neo-Hookean wall's reference configuration [-]: the "
+            "stress is that of F F^z, F^z = lambda^z N N + (lambda^z)^-1/2 (I - N N), N the "
+            "vessel axis (z; y of the axisymmetric r-z plane). 1: none; Table 1: 1.7.");
+    declare(prm,
+            "Formulation",
+            "three-field",
+            Selection("three-field|displacement"),
+            "Element of the decoupled neo-Hookean wall. three-field: u - pbar - Jbar with pbar, "
+            "Jbar discontinuous per cell and condensed (P1 with Displacement degree >= 2, P0 "
+            "with 1; doc/theory.md), free of locking. displacement: the plain element, which "
+            "locks at K/G = 1e4 (for comparison only).");
     leave(prm);
     enter(prm, "Permeability");
     declare(prm,
@@ -628,8 +661,22 @@ namespace thrombosim
     p.material.lambda = prm.get_double("lambda");
     prm.leave_subsection();
     prm.enter_subsection("Solid region");
-    p.solid_region.mu     = prm.get_double("mu");
-    p.solid_region.lambda = prm.get_double("lambda");
+    p.solid_region.mu               = prm.get_double("mu");
+    p.solid_region.lambda           = prm.get_double("lambda");
+    p.solid_region.law              = prm.get("Law") == "decoupled neo-Hookean" ?
+                                        Parameters::SolidRegion::Law::decoupled_neo_hookean :
+                                        Parameters::SolidRegion::Law::neo_hookean;
+    p.solid_region.shear_modulus    = prm.get_double("Shear modulus");
+    p.solid_region.bulk_modulus     = prm.get_double("Bulk modulus");
+    p.solid_region.axial_prestretch = prm.get_double("Axial prestretch");
+    p.solid_region.formulation      = prm.get("Formulation") == "displacement" ?
+                                        Parameters::SolidRegion::Formulation::displacement :
+                                        Parameters::SolidRegion::Formulation::three_field;
+    for (const auto &[name, value] : {std::make_pair("Shear modulus", p.solid_region.shear_modulus),
+                                      std::make_pair("Bulk modulus", p.solid_region.bulk_modulus)})
+      if (!(value > 0.))
+        throw InputError(std::string("Material/Solid region/") + name + ": " +
+                         std::to_string(value) + " is not allowed; it must be > 0 [MPa]");
     prm.leave_subsection();
     prm.enter_subsection("Permeability");
     p.material.permeability_law = prm.get("Law");

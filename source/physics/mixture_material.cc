@@ -72,6 +72,9 @@ namespace thrombosim::physics
     , ground(settings.ground_mu, settings.ground_lambda)
     , wall(settings.wall_mu, settings.wall_lambda)
   {
+    if (s.wall_law == Settings::WallLaw::decoupled_neo_hookean)
+      decoupled_wall_law.emplace(s.wall_decoupled,
+                                 materials::DecoupledNeoHookean::unit_axis(s.wall_axis));
     if (s.fibres)
       fibre_matrix = std::make_unique<materials::ReactiveFibreMatrix>(*s.fibres);
   }
@@ -167,7 +170,10 @@ namespace thrombosim::physics
     const unsigned int                nx = L.n_inputs(), no = L.n_outputs();
     if (solid)
       {
-        wall.add(C, r);
+        if (decoupled_wall_law)
+          decoupled_wall_law->add(C, r);
+        else
+          wall.add(C, r);
         e.S  = r.S;
         e.CC = r.CC;
         // No fluid, no solutes: every mixture output is zero, and so are its derivatives.

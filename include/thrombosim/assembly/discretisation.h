@@ -18,6 +18,8 @@
 #include <deal.II/hp/mapping_collection.h>
 #include <deal.II/hp/q_collection.h>
 
+#include <thrombosim/assembly/wall_cell.h>
+
 #include <set>
 #include <vector>
 
@@ -52,6 +54,12 @@ namespace thrombosim
     dealii::IndexSet                                   owned, relevant;
     std::vector<unsigned char>                         field_of_owned; // field of each owned dof
     std::set<dealii::types::material_id>               solid_ids;
+    /**
+     * The space of pbar and Jbar of the decoupled wall law in solid cells (Material/Solid
+     * region/Formulation): the one matched to the displacement degree for three-field,
+     * pointwise (no projection, the plain element) for displacement.
+     */
+    assembly::DilatationSpace wall_space = assembly::DilatationSpace::linear;
 
     bool
     is_solid(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell) const

@@ -13,6 +13,11 @@
  * MixtureMaterial with their exact derivatives. Also the one loop over the quadrature points
  * of the converged state (for_each_point) behind the history commit, the amounts and the
  * output, and the quadrature-point history itself.
+ *
+ * Solid-only cells with the decoupled neo-Hookean wall law (the venous wall, MODEL.md
+ * section 7) are assembled by the condensed three-field kernel of assembly/wall_cell.h
+ * (or its plain displacement variant) instead of the point loop; their points report the
+ * kernel's Cauchy stress (J^-1 F S_iso F^T + pbar I, the condensed pbar) in for_each_point.
  */
 
 #include <deal.II/base/quadrature_point_data.h>
@@ -25,6 +30,7 @@
 
 #include <thrombosim/assembly/boundary_conditions.h>
 #include <thrombosim/assembly/discretisation.h>
+#include <thrombosim/assembly/wall_cell.h>
 #include <thrombosim/materials/fibre_family.h>
 #include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/physics/point_state.h>
@@ -88,6 +94,13 @@ namespace thrombosim
                    const double    T_a,
                    const bool      write_trial);
 
+    /** True if @p cell is assembled by the wall kernel (a solid cell of the decoupled law). */
+    bool
+    is_wall(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      return wall_kernel && disc.is_solid(cell);
+    }
+
     /** Commits every point's history to the converged state; returns the fibre memory. */
     materials::HistoryMemory
     commit_history(const Vector &ghosted,
@@ -125,6 +138,36 @@ namespace thrombosim
     dealii::CellDataStorage<typename dealii::Triangulation<dim>::cell_iterator,
                             physics::PointHistory>
       history;
+
+    /** The wall's cell kernel, built once in setup_history (null: no decoupled wall law). */
+    std::unique_ptr<const assembly::WallCell<dim>> wall_kernel;
+    /** Work arrays of the wall cells, reused from cell to cell. */
+    struct WallScratch
+    {
+      assembly::WallCellData<dim> data;
+      assembly::WallCellResult    result;
+      std::vector<unsigned int>   u_dofs;
+      std::vector<double>         u_values;
+      dealii::Vector<double>      dof_values;
+    } wall_scratch;
+
+    /**
+     * Runs the wall kernel on @p cell (@p fv reinit'ed there) at @p state_ghosted: the result
+     * lands in wall_scratch.result. Every dof of a solid cell is a u dof (FE_Q^dim +
+     * FE_Nothing), so the kernel's dof j is the cell's dof j.
+     */
+    void
+    evaluate_wall_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                       const dealii::FEValues<dim>                                  &fv,
+                       const Vector                                                 &state_ghosted,
+                       const bool                                                    with_tangent);
+
+    /**
+     * Replaces the point stress of @p e by the wall kernel's Cauchy stress at point @p q of
+     * the last evaluate_wall_cell(): S = J F^-1 sigma F^-T, so that J^-1 F S F^T = sigma.
+     */
+    void
+    set_wall_stress(const unsigned int q, physics::PointEvaluation &e) const;
 
     /** FE values on cells and faces, built on first use and kept for the run. */
     std::unique_ptr<dealii::hp::FEValues<dim>>     cached_cell_values;
@@ -223,6 +266,9 @@ namespace thrombosim
           fv.get_function_values(ghosted, vals);
           fv.get_function_gradients(ghosted, grads);
           const auto hist = history.get_data(cell);
+          const bool wall = is_wall(cell);
+          if (wall)
+            evaluate_wall_cell(cell, fv, ghosted, false);
           for (unsigned int q = 0; q < nq; ++q)
             {
               evaluate_point(vals[q],
@@ -235,6 +281,8 @@ namespace thrombosim
                              false,
                              e,
                              disc.is_solid(cell));
+              if (wall)
+                set_wall_stress(q, e);
               point(cell, fv, q, vals[q], e, *hist[q]);
             }
           cell_done(cell);

@@ -64,11 +64,28 @@ namespace thrombosim
       unsigned int              interface_id = 100; // names the mixture/solid interface
     } mesh;
 
-    /** The solid-only regions' material: compressible neo-Hookean. */
+    /**
+     * The solid-only regions' material: compressible neo-Hookean (mu, lambda) or the
+     * decoupled neo-Hookean venous wall with axial prestretch (MODEL.md section 7) in a
+     * three-field or a plain displacement element.
+     */
     struct SolidRegion
     {
       double mu     = 0.1;
       double lambda = 0.4;
+      enum class Law
+      {
+        neo_hookean,
+        decoupled_neo_hookean
+      } law                   = Law::neo_hookean;
+      double shear_modulus    = 0.1;   // G, MPa
+      double bulk_modulus     = 1000.; // K, MPa
+      double axial_prestretch = 1.;    // lambda^z
+      enum class Formulation
+      {
+        three_field,
+        displacement
+      } formulation = Formulation::three_field;
     } solid_region;
 
     struct FiniteElement

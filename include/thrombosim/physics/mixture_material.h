@@ -18,6 +18,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
+#include <thrombosim/materials/decoupled_neo_hookean.h>
 #include <thrombosim/materials/fibre_family.h>
 #include <thrombosim/materials/neo_hookean.h>
 #include <thrombosim/materials/reactive_fibres.h>
@@ -59,6 +60,17 @@ namespace thrombosim::physics
     {
       double ground_mu = 0., ground_lambda = 0.;
       double wall_mu = 0., wall_lambda = 0.;
+      /** The law of the solid-only regions (chosen once, from Material/Solid region/Law). */
+      enum class WallLaw
+      {
+        /** Compressible neo-Hookean with wall_mu, wall_lambda (eq. 8). */
+        neo_hookean,
+        /** The venous wall: decoupled neo-Hookean with axial prestretch (wall_decoupled). */
+        decoupled_neo_hookean
+      } wall_law = WallLaw::neo_hookean;
+      materials::DecoupledNeoHookeanParameters wall_decoupled;
+      /** Index of the vessel axis N in the 3x3 embedding: 1 axisymmetric (r, z, theta), 2 3D. */
+      unsigned int wall_axis = 2;
       /** Referential solid volume fraction phi_r0^s. */
       double phi_s0 = 0.;
       /** Active platelet tension T^a (MPa); scaled by its load curve at evaluation. */
@@ -96,6 +108,13 @@ namespace thrombosim::physics
       return fibre_matrix.get();
     }
 
+    /** The decoupled neo-Hookean wall law, or null when the solid regions are neo-Hookean. */
+    const materials::DecoupledNeoHookean *
+    decoupled_wall() const
+    {
+      return decoupled_wall_law ? &*decoupled_wall_law : nullptr;
+    }
+
     /** Creates the history of a point: thrombus points get the initial fibres. */
     void
     initialize(PointHistory &h, const bool thrombus, const std::vector<double> &c0) const;
@@ -122,7 +141,9 @@ namespace thrombosim::physics
      * Everything at one point with inputs e.x (PointLayout; e.F must match): @p h the point's
      * history (null at probes: ground substance only); the fibres react over @p react_dt and
      * write their end-of-step values to the trial block if @p write_trial; T_a the active
-     * tension now. Throws PhysicsError for an inadmissible state (J <= 0, J <= phi_r^s, a
+     * tension now. With @p solid, the solid regions' law alone: for the decoupled wall the
+     * pointwise law (the three-field element's condensed pressure is the assembler's, see
+     * MixtureAssembler). Throws PhysicsError for an inadmissible state (J <= 0, J <= phi_r^s, a
      * concentration that is not finite).
      */
     void
@@ -142,6 +163,7 @@ namespace thrombosim::physics
     const Settings                                  s;
     const PointLayout                               L;
     const materials::NeoHookean                     ground, wall;
+    std::optional<materials::DecoupledNeoHookean>   decoupled_wall_law;
     std::unique_ptr<materials::ReactiveFibreMatrix> fibre_matrix;
   };
 } // namespace thrombosim::physics
