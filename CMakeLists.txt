@@ -84,9 +84,13 @@ thrombosim_test(test_cli tests/regression/test_cli.cc)
 thrombosim_test(test_point tests/unit/test_point.cc)
 thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
 thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
+# The occlusive venous thrombus on a coarse mesh: stages and MODEL.md section 8 (issue 11).
+thrombosim_test(test_occlusive tests/regression/test_occlusive.cc)
 # The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
 thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
   tests/unit/test_vessel_mesh.cc)
+# The wall in the FE problem: closed-form tube, locking, Jacobian, Newton (issue 11).
+thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

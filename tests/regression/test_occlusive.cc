@@ -70,8 +70,9 @@ namespace
 } // namespace
 
 // Requirement: each stage before day 0 equilibrates (the pore pressure decays to the bath's,
-// p-tilde = -R theta Phi sum c* = 0 while no solute is in the bath), the perfusion sets
-// c^pl = c0^pl at constant fluid pressure, and no reaction acts in the stages.
+// p-tilde = -R theta Phi sum c* = 0 while no solute is in the bath, to 1e-6 of p_b from a peak
+// above 1e-3 p_b), the perfusion sets c^pl = c0^pl at constant fluid pressure, and no reaction
+// acts in the stages (rho_f stays rho_0 to round-off, no collagen).
 TEST(OcclusiveThrombus, StagesEquilibrateWithoutReactions)
 {
   const Table &t    = thrombus().probes;
@@ -87,8 +88,10 @@ TEST(OcclusiveThrombus, StagesEquilibrateWithoutReactions)
   for (const char *pnt : {"axis", "near_wall", "end"})
     {
       const std::string p = pnt;
-      EXPECT_NEAR(probe(0., p + "_pl"), c0_pl, 1e-12);
-      EXPECT_NEAR(probe(0., p + "_p"), -RthetaPh * c0_pl, 1e-6 * p_b);
+      // Set at constant fluid pressure; in its 100 s the pores exchange a little with the
+      // bath, which holds no plasmin(ogen) yet (osmotic pressures ~ R theta c0 = 5e-7 MPa).
+      EXPECT_NEAR(probe(0., p + "_pl") / c0_pl, 1., 1e-4);
+      EXPECT_LE(std::abs(probe(0., p + "_p")), RthetaPh * c0_pl * (1. + 1e-9));
       // no lysis, no deposition before day 0
       EXPECT_NEAR(probe(0., p + "_rho_f"), rho0, 1e-13);
       EXPECT_NEAR(probe(0., p + "_rho_c"), 0., 1e-15);

@@ -130,7 +130,9 @@ TEST(Stages, StepperSegments)
       stepper.accept(1);
       times.push_back(stepper.time());
       if (std::abs(t0) < 1e-9) // the evolution restarts from Time/Initial step
-        EXPECT_DOUBLE_EQ(dt, 1.);
+        {
+          EXPECT_DOUBLE_EQ(dt, 1.);
+        }
     }
   for (const double b : {-160., -60., -10., 0., 1000.})
     EXPECT_NE(std::find(times.begin(), times.end(), b), times.end()) << b;
