@@ -251,13 +251,12 @@ namespace thrombosim
     if constexpr (dim == 3)
       if (m.type == "vessel")
         {
-          // The curved faces follow the cylinders on refinement; the core-ring transition
-          // interpolates between them (as make_vessel_mesh set them on the coarse mesh).
+          // The curved faces follow the cylinders on refinement. The core-ring cells'
+          // interiors are interpolated linearly (a transfinite interpolation, as on the serial
+          // coarse mesh, cannot be initialised on the distributed copy in deal.II 9.4).
           tria.set_manifold(problems::vessel_ids::cylindrical_manifold,
                             CylindricalManifold<dim>(2));
-          TransfiniteInterpolationManifold<dim> transfinite;
-          transfinite.initialize(tria);
-          tria.set_manifold(problems::vessel_ids::transfinite_manifold, transfinite);
+          tria.reset_manifold(problems::vessel_ids::transfinite_manifold);
         }
     tria.refine_global(m.refinements);
   }

@@ -899,3 +899,91 @@ TEST(BadInput, UnwritableOutputOnTwoRanks)
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("Output/Directory"), std::string::npos) << r.err;
 }
+
+// Requirement (issue 11): the occlusive thrombus (wall, stages, fibres, two solutes) on two
+// MPI ranks gives the one-rank answer: every probe, amount and per-direction table to 1e-8
+// of its column scale (direct solver; MPI sums reorder only round-off), on a coarse mesh.
+TEST(ParallelThrombus, TwoRanksGiveTheOneRankAnswer)
+{
+  const fs::path    d     = scratch("np2-thrombus");
+  const std::string sets  = " --set 'Mesh/Vessel/Thrombus radial cells=4' --set "
+                            "'Mesh/Vessel/Wall radial cells=1' --set 'Mesh/Vessel/Thrombus axial "
+                            "cells=4' --set 'Mesh/Vessel/Wall axial cells=2' --set "
+                            "'Time/Maximum step=172800' --set 'Output/VTU=false' --set "
+                            "'Output/Probes=axis: 0 0; wall: 0.55 0; end: 0.3 1.9'";
+  const char       *path  = std::getenv("PATH");
+  const std::string clean = std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
+                            " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                            " OMPI_MCA_rmaps_base_oversubscribe=1 ";
+  const std::string prm = source_dir() + "/examples/thrombus/thrombus.prm";
+  const Result      one = run_cli("run " + prm + " -o " + (d / "np1").string() + sets, d, clean);
+  ASSERT_EQ(one.status, 0) << one.err;
+  const Result two =
+    run_cli("run " + prm + " -o " + (d / "np2").string() + sets, d, clean + "mpirun -np 2 ");
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_NE(read_text((d / "np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
+  for (const std::string f :
+       {"probes.csv", "boundaries.csv", "amounts.csv", "probe_wall_collagen.csv"})
+    {
+      const auto a = read_csv_rows((d / "np1" / f).string());
+      const auto b = read_csv_rows((d / "np2" / f).string());
+      ASSERT_EQ(a.size(), b.size()) << f;
+      ASSERT_GT(a.size(), 10u);
+      std::vector<double> scale(a[0].size(), 0.);
+      double              overall = 0.;
+      for (const auto &r : a)
+        for (std::size_t c = 1; c < r.size(); ++c)
+          {
+            scale[c] = std::max(scale[c], std::abs(r[c]));
+            overall  = std::max(overall, std::abs(r[c]));
+          }
+      for (double &sc : scale)
+        sc = std::max(sc, 1e-6 * overall);
+      double worst = 0.;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t c = 0; c < a[i].size(); ++c)
+          if (scale[c] > 1e-30)
+            worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale[c]);
+      std::cout << "thrombus " << f << ": largest np=1 vs np=2 difference " << worst
+                << " of column scale" << std::endl;
+      EXPECT_LT(worst, 1e-8) << f;
+    }
+}
+
+// Requirement (issue 9): on a terminal the progress line is redrawn in place, while the
+// failed-step and final lines, and a fatal error, each stand on a line of their own (run
+// under a pseudo-terminal with script(1)).
+TEST(CommandLine, TerminalProgressAndMessages)
+{
+  const fs::path d = scratch("tty");
+  write(d / "ok.prm", small_case);
+  const std::string out = (d / "tty.txt").string();
+  const std::string cmd = "script -qec '" + binary() + " run " + (d / "ok.prm").string() + " -o " +
+                          (d / "out").string() + "' " + out + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string text = read_text(out);
+  EXPECT_NE(text.find("\r"), std::string::npos) << "no progress line redrawn";
+  // "done:" starts a line (after the progress line was cleared) and ends with a newline.
+  const auto done = text.find("done:");
+  ASSERT_NE(done, std::string::npos) << text;
+  EXPECT_TRUE(text.substr(done - 4, 4) == "\033[K" || text.substr(done - 3, 3) == "[K" ||
+              text[done - 1] == '\n')
+    << text.substr(done > 40 ? done - 40 : 0, 60);
+  EXPECT_NE(text.find('\n', done), std::string::npos);
+  // A fatal error after progress lines is not glued onto them.
+  write(d / "fail.prm",
+        std::string(small_case) + "subsection Newton\n  set Max iterations = 1\nend\nsubsection "
+                                  "Time\n  set Minimum step = 0.25\nend\n");
+  const std::string out2 = (d / "tty2.txt").string();
+  const std::string cmd2 = "script -qec '" + binary() + " run " + (d / "fail.prm").string() +
+                           " -o " + (d / "out2").string() + "' " + out2 + " > /dev/null 2>&1";
+  std::system(cmd2.c_str());
+  const std::string t2  = read_text(out2);
+  const auto        err = t2.find("error:");
+  ASSERT_NE(err, std::string::npos) << t2;
+  const auto line_start = t2.rfind('\n', err);
+  const auto cr         = t2.rfind('\r', err);
+  EXPECT_TRUE(line_start != std::string::npos &&
+              (cr == std::string::npos || cr < line_start || cr + 1 >= err - 1))
+    << t2.substr(err > 80 ? err - 80 : 0, 120);
+}
