@@ -271,7 +271,8 @@ namespace thrombosim
                       if (c == dim + 1 + k)
                         solution[dofs[i]] = value;
                       else if (c == dim && corrected.insert({dofs[i], k}).second)
-                        solution[dofs[i]] -=
+                        solution[dofs[i]] =
+                          double(solution[dofs[i]]) -
                           material.transport().R_theta_Phi * (value - par.solutes.list[k].initial);
                     }
               }
@@ -337,7 +338,10 @@ namespace thrombosim
                     if (c == dim + 1 + k)
                       solution[dofs[i]] = value;
                     else if (c == dim)
-                      solution[dofs[i]] -= material.transport().R_theta_Phi * value;
+                      // Written, not added: mixing add and set on a Trilinos vector makes a
+                      // rank assemble (collectively) when the mode switches: a deadlock.
+                      solution[dofs[i]] =
+                        double(solution[dofs[i]]) - material.transport().R_theta_Phi * value;
                   }
             }
       }

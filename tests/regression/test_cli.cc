@@ -966,7 +966,7 @@ TEST(CommandLine, TerminalProgressAndMessages)
   // "done:" starts a line (after the progress line was cleared) and ends with a newline.
   const auto done = text.find("done:");
   ASSERT_NE(done, std::string::npos) << text;
-  EXPECT_TRUE(text.substr(done - 4, 4) == "\033[K" || text.substr(done - 3, 3) == "[K" ||
+  EXPECT_TRUE(text.substr(done - 3, 3) == "\033[K" ||
               text[done - 1] == '\n')
     << text.substr(done > 40 ? done - 40 : 0, 60);
   EXPECT_NE(text.find('\n', done), std::string::npos);
