@@ -34,6 +34,8 @@ add_library(thrombosim_lib
   source/io/material_parameters.cc
   source/io/output_files.cc
   source/io/parameters.cc
+  source/io/parameter_declarations.cc
+  source/io/parameter_parsing.cc
   source/io/parameter_reference.cc
   source/io/reports.cc
   source/io/stages.cc

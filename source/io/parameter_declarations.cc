@@ -1,0 +1,673 @@
+/**
+ * @file
+ * The declaration of every parameter (declare_parameters()), one function per top-level
+ * section, in the order of the reference listing (doc/parameters.md).
+ */
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <thrombosim/io/parameters.h>
+
+#include "parameters_internal.h"
+
+#include <string>
+#include <vector>
+
+namespace thrombosim
+{
+  using dealii::ParameterHandler;
+  using dealii::Patterns::Anything;
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+  using parameters_internal::declare;
+  using parameters_internal::enter;
+  using parameters_internal::inf;
+  using parameters_internal::leave;
+  using parameters_internal::max_coefficient;
+  using parameters_internal::min_shear_modulus;
+
+  /** Problem: the geometry. */
+  static void
+  declare_problem(ParameterHandler &prm)
+  {
+    enter(prm, "Problem");
+    declare(prm,
+            "Geometry",
+            "3d",
+            Selection("3d|axisymmetric"),
+            "3d, or axisymmetric (r-z plane, x = r >= 0, y = z, hoop terms and 2 pi r "
+            "weighting).");
+    leave(prm);
+  }
+
+
+  /** Mesh, with its subsection Vessel. */
+  static void
+  declare_mesh(ParameterHandler &prm)
+  {
+    enter(prm, "Mesh");
+    declare(prm,
+            "Type",
+            "box",
+            Selection("box|annulus|quarter annulus|quarter cylinder|vessel|gmsh"),
+            "Built-in generator or a Gmsh file. box: boundary ids 0/1 at x min/max, "
+            "2/3 at y min/max, 4/5 at z min/max (axisymmetric: 0/1 at r min/max, 2/3 "
+            "at z min/max). annulus (axisymmetric rectangle [inner, outer] x "
+            "[0, length], ids as box). quarter annulus / quarter cylinder (3D, "
+            "x,y >= 0, z in [0, length]): 0 inner surface, 1 outer surface, 2 plane "
+            "x = 0, 3 plane y = 0, 4 z = 0, 5 z = length. vessel (the occlusive thrombus: "
+            "subsection Vessel; axisymmetric r-z half section, or the 3D quarter segment): "
+            "material 0 thrombus, 1 wall; 0 mid-plane z = 0, 1 axis r = 0 (axisymmetric), 2 "
+            "blood surface of the thrombus, 3 inner wall surface beyond the thrombus, 4 outer "
+            "wall surface, 5 wall end, 6/7 planes x = 0 / y = 0 (3D).");
+    declare(prm,
+            "File",
+            "",
+            Anything(),
+            "Gmsh .msh file (Type = gmsh); physical tags become boundary and material ids. A "
+            "relative path is relative to the folder of the parameter file.");
+    declare(prm, "Box size", "1, 1, 1", Anything(), "Box edge lengths in x, y(, z) [mm].");
+    declare(prm, "Box subdivisions", "1, 1, 4", Anything(), "Cells per box edge.");
+    declare(prm, "Inner radius", "0", Double(0, inf), "Annulus inner radius [mm].");
+    declare(prm, "Outer radius", "1", Double(0, inf), "Annulus/cylinder outer radius [mm].");
+    declare(prm, "Length", "1", Double(0, inf), "Annulus/cylinder length along z [mm].");
+    declare(prm, "Radial cells", "4", Integer(1, 10000), "Cells across the radius.");
+    declare(prm, "Axial cells", "4", Integer(1, 10000), "Cells along the length.");
+    declare(prm, "Global refinements", "0", Integer(0, 10), "Uniform refinements.");
+    declare(prm,
+            "Check size",
+            "true",
+            Bool(),
+            "Estimate the cells, dofs and memory of the mesh before building it and refuse "
+            "one that would not fit in this machine's memory (false: go on regardless).");
+    declare(prm,
+            "Distortion",
+            "0",
+            Double(0, 0.4),
+            "Random vertex displacement as a fraction of the cell size (tests).");
+    declare(prm,
+            "Region boxes",
+            "",
+            Anything(),
+            "Material ids by box 'id: xmin xmax ymin ymax [zmin zmax]; ...' [mm]: cells whose "
+            "centre lies inside get the id (later boxes win). Gmsh meshes carry their own.");
+    declare(prm,
+            "Solid regions",
+            "",
+            Anything(),
+            "Material ids whose cells are solid only (displacement, no fluid or solutes: a "
+            "vessel wall). Their interface with the mixture is impermeable.");
+    declare(prm,
+            "Interface id",
+            "100",
+            Integer(0, 255),
+            "A boundary id that names the mixture/solid interface in 'Boundary "
+            "conditions/Concentration' (e.g. cells entering from the wall).");
+    enter(prm, "Vessel");
+    declare(prm, "Thrombus radius", "0.6", Double(0, inf), "= inner wall radius [mm] (Table 1).");
+    declare(prm,
+            "Thrombus half length",
+            "2",
+            Double(0, inf),
+            "Half the thrombus length, the mid-plane at z = 0 [mm] (Table 1: length 4).");
+    declare(prm, "Wall thickness", "0.1", Double(0, inf), "[mm] (Table 1).");
+    declare(prm,
+            "Wall half length",
+            "4",
+            Double(0, inf),
+            "Half the modelled vein length [mm] (Table 1: length 8).");
+    declare(prm, "Thrombus radial cells", "6", Integer(1, 10000), "Cells along a radius.");
+    declare(prm, "Wall radial cells", "2", Integer(1, 10000), "Cells through the wall.");
+    declare(prm, "Thrombus axial cells", "8", Integer(1, 10000), "Cells along z in the thrombus.");
+    declare(prm,
+            "Wall axial cells",
+            "4",
+            Integer(1, 10000),
+            "Cells along z in the wall beyond the thrombus.");
+    declare(prm,
+            "Grading",
+            "1",
+            Double(1, 1000),
+            "Largest over smallest cell of each graded row: cells shrink toward the wall and "
+            "toward the blood surface (1: uniform).");
+    leave(prm);
+    leave(prm);
+  }
+
+
+  /** Finite element: the polynomial degrees. */
+  static void
+  declare_finite_element(ParameterHandler &prm)
+  {
+    enter(prm, "Finite element");
+    declare(prm, "Displacement degree", "2", Integer(1, 4), "Polynomial degree of u.");
+    declare(prm, "Pressure degree", "1", Integer(1, 4), "Polynomial degree of p-tilde.");
+    declare(prm, "Concentration degree", "1", Integer(1, 4), "Polynomial degree of each solute.");
+    leave(prm);
+  }
+
+
+  /** Solutes, with a subsection per name in @p solute_names. */
+  static void
+  declare_solutes(ParameterHandler &prm, const std::vector<std::string> &solute_names)
+  {
+    enter(prm, "Solutes");
+    declare(prm,
+            "Names",
+            "",
+            Anything(),
+            "Comma-separated solute names (e.g. plasmin, fibroblast); each gets a subsection "
+            "'Solutes/<name>' and an unknown effective concentration. Empty: no solutes. A name is "
+            "letters, digits and _, not an output column's (time, ux, uy, uz, ur, p, J, rho_f, "
+            "rho_c, phi_s, fluid_volume, mixture_volume, solid_volume, fibrin, collagen).");
+    declare(prm, "Gas constant", "8.314e-6", Double(0, inf), "R [N mm/(nmol K)].");
+    declare(
+      prm, "Temperature", "310", Double(0, inf), "theta [K]; 0 switches the osmotic terms off.");
+    declare(prm, "Osmotic coefficient", "1", Double(0, inf), "Phi [-].");
+    for (const std::string &name : solute_names)
+      {
+        enter(prm, name);
+        declare(prm, "Molar mass", "80", Double(0, inf), "M [kDa = ug/nmol] (Table 1: 80).");
+        declare(prm,
+                "d0",
+                "0",
+                Double(0, max_coefficient),
+                "d0 of d = d0 I + d1 J^-2 b [mm^2/s], at most 1e12 (eq. 17).");
+        declare(prm, "d1", "0", Double(0, max_coefficient), "d1 [mm^2/s], at most 1e12 (eq. 17).");
+        declare(prm,
+                "Diffusivity law",
+                "J^-2 b",
+                Selection("J^-2 b|isochoric"),
+                "d = d0 I + d1 J^-2 b (eq. 17 as printed) or d0 I + d1 J^-2/3 b.");
+        declare(
+          prm,
+          "Free diffusivity",
+          "0",
+          Double(0, max_coefficient),
+          "d_free [mm^2/s], at most 1e12; 0 means d0 + d1, the reference-state value (MODEL.md 2).");
+        declare(prm, "Initial concentration", "0", Double(0, inf), "c at t = 0 [nmol/mm^3].");
+        declare(prm,
+                "Initial concentration by region",
+                "",
+                Anything(),
+                "Per material id 'id value; ...' [nmol/mm^3], overriding the uniform value in "
+                "those regions' cells (a shared node takes the value of the region listed last).");
+        declare(prm,
+                "Held fixed",
+                "false",
+                Bool(),
+                "Keep c at its initial value everywhere (the homogeneous scenarios).");
+        leave(prm);
+      }
+    leave(prm);
+  }
+
+
+  /** Material: ground substance, solid region, permeability. */
+  static void
+  declare_material(ParameterHandler &prm)
+  {
+    enter(prm, "Material");
+    declare(prm,
+            "Solid volume fraction",
+            "0.2",
+            Double(0, 0.999),
+            "phi_r0^s, referential solid volume fraction [-] (Table 1: 0.2).");
+    enter(prm, "Ground substance");
+    declare(prm,
+            "mu",
+            "0.0038",
+            Double(min_shear_modulus, max_coefficient),
+            "Shear modulus mu [MPa], 1e-12 to 1e12 (Table 1).");
+    declare(prm,
+            "lambda",
+            "0.058",
+            Double(0, max_coefficient),
+            "Lame parameter lambda [MPa], 0 to 1e12 (Table 1).");
+    leave(prm);
+    enter(prm, "Solid region");
+    declare(prm,
+            "mu",
+            "0.1",
+            Double(min_shear_modulus, max_coefficient),
+            "Shear modulus of the solid-only regions [MPa], 1e-12 to 1e12 (Table 1 wall: 0.1).");
+    declare(
+      prm,
+      "lambda",
+      "0.4",
+      Double(0, max_coefficient),
+      "Lame parameter of the solid-only regions [MPa], 0 to 1e12 (Law = neo-Hookean: "
+      "compressible; the paper's nearly incompressible wall is Law = decoupled neo-Hookean).");
+    declare(prm,
+            "Law",
+            "neo-Hookean",
+            Selection("neo-Hookean|decoupled neo-Hookean"),
+            "The solid-only regions' law. neo-Hookean: the compressible law with mu and lambda "
+            "(eq. 8). decoupled neo-Hookean: the venous wall of MODEL.md section 7, "
+            "W = G/2 (J^-2/3 I1 - 3) + K/2 (ln J)^2 of F F^z with the axial prestretch F^z, "
+            "with Shear modulus, Bulk modulus, Axial prestretch and Formulation.");
+    declare(prm,
+            "Shear modulus",
+            "0.1",
+            Double(min_shear_modulus, max_coefficient),
+            "G of the decoupled neo-Hookean wall [MPa], 1e-12 to 1e12 (Table 1 wall: 0.1).");
+    declare(prm,
+            "Bulk modulus",
+            "1000",
+            Double(min_shear_modulus, max_coefficient),
+            "K of the decoupled neo-Hookean wall [MPa], 1e-12 to 1e12 (Table 1 wall: 1000, "
+            "K/G = 1e4).");
+    declare(prm,
+            "Axial prestretch",
+            "1.0",
+            Double(0.1, 10),
+            "lambda^z of the decoupled neo-Hookean wall's reference configuration [-]: the "
+            "stress is that of F F^z, F^z = lambda^z N N + (lambda^z)^-1/2 (I - N N), N the "
+            "vessel axis (z; y of the axisymmetric r-z plane). 1: none; Table 1: 1.7.");
+    declare(prm,
+            "Formulation",
+            "three-field",
+            Selection("three-field|displacement"),
+            "Element of the decoupled neo-Hookean wall. three-field: u - pbar - Jbar with pbar, "
+            "Jbar discontinuous per cell and condensed (P1 with Displacement degree >= 2, P0 "
+            "with 1; doc/theory.md), free of locking. displacement: the plain element, which "
+            "locks at K/G = 1e4 (for comparison only).");
+    leave(prm);
+    enter(prm, "Permeability");
+    declare(prm,
+            "Law",
+            "J^-2 b",
+            Selection("J^-2 b|isochoric"),
+            "Spatial permeability k = p0 I + p1 J^-2 b (eq. 16 as printed) or the "
+            "isochoric alternative k = p0 I + p1 J^-2/3 b (MODEL.md section 5).");
+    declare(
+      prm, "p0", "0", Double(0, max_coefficient), "p0 [mm^4/(N s)], at most 1e12 (Table 1: 0).");
+    declare(prm,
+            "p1",
+            "0.91",
+            Double(0, max_coefficient),
+            "p1 [mm^4/(N s)], at most 1e12 (Table 1: 0.91).");
+    leave(prm);
+    leave(prm);
+  }
+
+
+  /** Thrombus: fibres, kinetics, active stress; subsections Fibrin and Collagen. */
+  static void
+  declare_thrombus(ParameterHandler &prm)
+  {
+    enter(prm, "Thrombus");
+    declare(prm,
+            "Fibres",
+            "false",
+            Bool(),
+            "true: every mixture cell is thrombus, with fibrin and collagen on the 45-direction "
+            "microsphere (MODEL.md section 3) and their kinetics (section 4); false: ground "
+            "substance only.");
+    declare(prm,
+            "Tension only",
+            "true",
+            Bool(),
+            "Fibres carry tension only (Wbar = 0 for a stretch squared <= 1). Not in the paper, "
+            "which is silent; the convention of fibre models.");
+    declare(prm,
+            "Generation merge tolerance",
+            "1e-3",
+            Double(0, 1),
+            "History compression: a new collagen generation whose IV_g is within this relative "
+            "tolerance of the newest stored one of its direction is merged into it (stress "
+            "change ~13 tol^2); 0 keeps every generation. Not in the paper (it stored every "
+            "step).");
+    declare(prm,
+            "Reactions start",
+            "0",
+            Double(-inf, inf),
+            "Time from which fibrin degradation and collagen deposition act [s]; before it the "
+            "fibres are elastic (the load steps before day 0).");
+    declare(prm,
+            "Plasmin solute",
+            "",
+            Anything(),
+            "Name (in Solutes/Names) of the solute that degrades fibrin; empty: the constant "
+            "Plasmin concentration below.");
+    declare(prm,
+            "Fibroblast solute",
+            "",
+            Anything(),
+            "Name (in Solutes/Names) of the solute that deposits collagen; empty: the constant "
+            "Fibroblast concentration below.");
+    declare(prm,
+            "Plasmin concentration",
+            "0",
+            Double(0, inf),
+            "c^pl used without a plasmin solute [nmol/mm^3] (Table 1: initial 1.875e-4, blood "
+            "2.5e-3).");
+    declare(prm,
+            "Fibroblast concentration",
+            "0",
+            Double(0, inf),
+            "c^fb used without a fibroblast solute [nmol/mm^3] (Table 1 wall: 1e-8).");
+    declare(
+      prm,
+      "Active stress",
+      "0",
+      Double(0, max_coefficient),
+      "Platelet tension T^a, sigma^a = T^a b [MPa], at most 1e12 (Table 1: 1.6e-4; 0 in the sensitivity "
+      "study).");
+    declare(
+      prm, "Active stress curve", "", Anything(), "Load curve scaling T^a (empty: constant).");
+    for (const bool fibrin : {true, false})
+      {
+        enter(prm, fibrin ? "Fibrin" : "Collagen");
+        const std::string m = fibrin ? "f" : "c";
+        declare(prm,
+                "k1",
+                fibrin ? "0.01" : "1.031",
+                Double(0, max_coefficient),
+                "k1^" + m +
+                  " of eq. 10 [MPa], at most 1e12 (Table 1: " + (fibrin ? "0.01" : "1.031") + ").");
+        declare(prm,
+                "k2",
+                fibrin ? "0" : "6.559",
+                Double(0, 1000),
+                "k2^" + m + " of eq. 10 [-]; 0 is the exact quadratic limit (Table 1: " +
+                  (fibrin ? "0" : "6.559") + ").");
+        declare(prm,
+                "Prestretch",
+                fibrin ? "1" : "1.04",
+                Double(0.5, 2),
+                "Deposition prestretch lambda_p^" + m +
+                  " [-] (Table 1: " + (fibrin ? "1.00" : "1.04") + ").");
+        declare(prm,
+                "Reference density",
+                "2",
+                Double(0, inf),
+                "rho_0^" + m +
+                  (fibrin ? ", the initial isotropic fibrin density" :
+                            ", the saturation density of collagen") +
+                  " and the energy's normaliser [ug/mm^3]. Not in the paper (2, from its text).");
+        declare(prm,
+                "Rate constant",
+                fibrin ? "2.0e-4" : "5.0",
+                Double(0, inf),
+                "k0^" + m +
+                  " of eq. 14 [1/s per nmol/mm^3] (Table 1: " + (fibrin ? "2.0e-4" : "5.0") + ").");
+        declare(prm,
+                "Gamma",
+                "1",
+                Integer(0, 10),
+                "Mechanosensitivity exponent gamma^" + m + ", rate ~ IV^gamma (Table 1: 1).");
+        declare(prm,
+                "Molar mass",
+                fibrin ? "340" : "285",
+                Double(0, inf),
+                "M^" + m + " [kDa = ug/nmol] (Table 1: " + (fibrin ? "340" : "285") + ").");
+        declare(prm,
+                "True density",
+                "1350",
+                Anything(),
+                "rho_T^" + m +
+                  " [ug/mm^3], a positive number or inf (no volume effect). Not in the paper "
+                  "(protein, 1350).");
+        leave(prm);
+      }
+    leave(prm);
+  }
+
+
+  /** Point: the material-point driver. */
+  static void
+  declare_point(ParameterHandler &prm)
+  {
+    enter(prm, "Point");
+    for (const char *axis : {"x", "y", "z"})
+      declare(prm,
+              std::string("Axis ") + axis,
+              std::string(axis) == "z" ? "stress 0" : "stretch 1",
+              Anything(),
+              std::string("Material-point driver, diagonal F: 'stretch VALUE [curve]' prescribes "
+                          "the stretch along ") +
+                axis +
+                " (1 + curve (VALUE - 1)), 'stress VALUE [curve]' the Cauchy normal stress "
+                "[MPa] (traction free: 'stress 0').");
+    declare(prm,
+            "Deformation gradient",
+            "",
+            Anything(),
+            "Material-point driver: the full F (9 values, row-major) reached as I + curve (F - I); "
+            "replaces the Axis entries when given.");
+    declare(prm, "Deformation curve", "", Anything(), "Load curve of the Deformation gradient.");
+    declare(prm,
+            "Plasmin curve",
+            "",
+            Anything(),
+            "Load curve scaling c^pl of the material point (the plasmin solute's initial "
+            "concentration, or Thrombus/Plasmin concentration).");
+    declare(prm, "Fibroblast curve", "", Anything(), "Load curve scaling c^fb, likewise.");
+    declare(prm,
+            "Output file",
+            "point.csv",
+            Anything(),
+            "CSV of the material-point driver: a relative path is in the output directory, an "
+            "absolute one is used as it is; its folder is created. Per-direction tables go "
+            "beside it.");
+    leave(prm);
+  }
+
+
+  /** Time: the adaptive time stepper. */
+  static void
+  declare_time(ParameterHandler &prm)
+  {
+    enter(prm, "Time");
+    declare(prm, "End time", "1", Double(0, inf), "End of the simulation [s].");
+    declare(prm, "Initial step", "0.1", Double(0, inf), "First time step [s].");
+    declare(prm, "Minimum step", "1e-6", Double(0, inf), "Smallest step before giving up [s].");
+    declare(prm, "Maximum step", "1", Double(0, inf), "Largest step [s].");
+    declare(prm, "Growth factor", "1.5", Double(1, 10), "Step growth after an easy step.");
+    declare(prm, "Cutback factor", "0.5", Double(0.01, 0.99), "Step reduction after a failure.");
+    declare(prm,
+            "Easy iterations",
+            "4",
+            Integer(0, 100),
+            "A step that converged in at most this many Newton iterations grows.");
+    declare(prm, "Must points", "", Anything(), "Times that are hit exactly [s], comma separated.");
+    declare(prm,
+            "Maximum steps",
+            "1000000",
+            Integer(1),
+            "A run that would need more time steps (at Maximum step, or taken) stops with "
+            "a message: a guard against an End time or a Maximum step off by orders.");
+    declare(prm,
+            "Reset step at must points",
+            "true",
+            Bool(),
+            "After a must-point (load-curve points included) restart from the initial "
+            "step: loads change their rate there.");
+    leave(prm);
+  }
+
+
+  /** Stages: the load stages before t = 0. */
+  static void
+  declare_stages(ParameterHandler &prm)
+  {
+    enter(prm, "Stages");
+    declare(prm,
+            "List",
+            "",
+            Anything(),
+            "Load stages run one after the other before t = 0 (reactions off unless said): "
+            "'name: duration[, step INITIAL MAX][, ramp CURVE TIME][, on CURVE][, set "
+            "SOLUTE][, reactions]; ...' [s]. A stage defines the load curves it ramps (0 "
+            "before it, 1 after the ramp) or switches on (0 -> 1 at its start); 'set' puts a "
+            "solute at its initial concentration in the mixture at the stage start (0 "
+            "before). Must-points at every stage boundary. Empty: no stages.");
+    leave(prm);
+  }
+
+
+  /** Newton: iterations and tolerances. */
+  static void
+  declare_newton(ParameterHandler &prm)
+  {
+    enter(prm, "Newton");
+    declare(prm, "Max iterations", "15", Integer(1, 1000), "Newton iterations per step.");
+    declare(prm,
+            "Residual tolerance",
+            "1e-8",
+            Double(0, 1),
+            "Per field: residual norm relative to the largest residual of the run so far "
+            "(the first two iterations of each step count).");
+    declare(prm,
+            "Update tolerance",
+            "1e-8",
+            Double(0, 1),
+            "Per field: update norm relative to the field's solution norm.");
+    declare(prm,
+            "Absolute residual",
+            "1e-13",
+            Double(0, 1),
+            "Per field: a residual below this is converged whatever its first value "
+            "[N for u, mm^3 for p-tilde].");
+    declare(prm, "Line search", "true", Bool(), "Backtracking on the residual norm.");
+    leave(prm);
+  }
+
+
+  /** Linear solver. */
+  static void
+  declare_linear_solver(ParameterHandler &prm)
+  {
+    enter(prm, "Linear solver");
+    declare(prm,
+            "Type",
+            "direct",
+            Selection("direct|iterative"),
+            "direct: sparse LU (Trilinos Amesos KLU, any number of ranks); "
+            "iterative: GMRES with an ILU preconditioner.");
+    declare(prm, "Tolerance", "1e-10", Double(0, 1), "Iterative: relative residual.");
+    declare(prm, "Max iterations", "2000", Integer(1, 1000000), "Iterative: iterations.");
+    leave(prm);
+  }
+
+
+  /** Load curves. */
+  static void
+  declare_load_curves(ParameterHandler &prm)
+  {
+    enter(prm, "Load curves");
+    declare(prm,
+            "Curves",
+            "",
+            Anything(),
+            "Piecewise-linear curves 'name: t v, t v, ...; name2: ...' [s, -]; held "
+            "constant outside their points, whose times are must-points.");
+    leave(prm);
+  }
+
+
+  /** Boundary conditions. */
+  static void
+  declare_boundary_conditions(ParameterHandler &prm)
+  {
+    enter(prm, "Boundary conditions");
+    declare(prm,
+            "Displacement",
+            "",
+            Anything(),
+            "Prescribed displacement 'id component value [curve]; ...' [mm]; "
+            "component x|y|z (axisymmetric r|z). In axisymmetric runs u_r = 0 on the "
+            "axis is added automatically.");
+    declare(prm,
+            "Pressure",
+            "",
+            Anything(),
+            "Normal pressure (follower load, traction -p n) 'id value [curve]; ...' [MPa].");
+    declare(prm,
+            "Fluid pressure",
+            "",
+            Anything(),
+            "Prescribed fluid pressure p of a bath 'id value [curve]; ...' [MPa] (gauge, not "
+            "p-tilde): the boundary's p-tilde is set to p - R theta Phi sum c*, c* the "
+            "boundary's prescribed (or held) concentrations (MODEL.md section 7); 0 = free "
+            "draining.");
+    declare(prm,
+            "Concentration",
+            "",
+            Anything(),
+            "Prescribed concentration 'id solute value [curve]; ...' [nmol/mm^3]; a curve "
+            "that is 0 switches it off (no flux then). Unlisted boundaries: no solute flux.");
+    declare(prm,
+            "Solute flux",
+            "",
+            Anything(),
+            "Prescribed outward referential solute flux 'id solute value [curve]; ...' "
+            "[nmol/(mm^2 s)].");
+    declare(prm,
+            "Fluid flux",
+            "",
+            Anything(),
+            "Prescribed outward referential fluid flux W.N 'id value [curve]; ...' "
+            "[mm/s]. Boundaries without a fluid condition are impermeable.");
+    leave(prm);
+  }
+
+
+  /** Output: files, probes, reports, progress. */
+  static void
+  declare_output(ParameterHandler &prm)
+  {
+    enter(prm, "Output");
+    declare(prm,
+            "Directory",
+            "output",
+            Anything(),
+            "Output folder (created; not empty); -o DIR on the command line replaces it.");
+    declare(prm, "VTU", "true", Bool(), "Write the PVD/VTU time series.");
+    declare(prm,
+            "VTU every",
+            "1",
+            Integer(1, 1000000),
+            "Write VTU every n-th step and at "
+            "must-points.");
+    declare(prm,
+            "Probes",
+            "",
+            Anything(),
+            "Named points 'name: x y z; ...' [mm] (axisymmetric: r z) whose u, p-tilde "
+            "and J go to probes.csv; a name is letters, digits, '_' and '-', each name once.");
+    declare(prm,
+            "Boundary reports",
+            "",
+            Anything(),
+            "Boundary ids whose reaction force [N] and fluid outflow [mm^3/s] go to "
+            "boundaries.csv.");
+    declare(prm, "Progress", "true", Bool(), "One-line progress display on a terminal.");
+    leave(prm);
+  }
+
+
+  void
+  declare_parameters(ParameterHandler &prm, const std::vector<std::string> &solute_names)
+  {
+    parameters_internal::catalog().clear();
+    parameters_internal::section_path().clear();
+    declare_problem(prm);
+    declare_mesh(prm);
+    declare_finite_element(prm);
+    declare_solutes(prm, solute_names);
+    declare_material(prm);
+    declare_thrombus(prm);
+    declare_point(prm);
+    declare_time(prm);
+    declare_stages(prm);
+    declare_newton(prm);
+    declare_linear_solver(prm);
+    declare_load_curves(prm);
+    declare_boundary_conditions(prm);
+    declare_output(prm);
+  }
+} // namespace thrombosim

@@ -1,0 +1,77 @@
+#pragma once
+
+/**
+ * @file
+ * Private to source/io: what the declarations (parameter_declarations.cc), the parsing
+ * (parameter_parsing.cc) and the reading (parameters.cc) of the parameters share. Not
+ * installed, not under include/.
+ */
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/types.h>
+
+#include <thrombosim/io/parameters.h>
+
+#include <string>
+#include <vector>
+
+namespace thrombosim::parameters_internal
+{
+  const double inf = dealii::Patterns::Double::max_double_value;
+
+  /**
+   * The largest modulus, stress or transport coefficient accepted [MPa, mm^4/(N s),
+   * mm^2/s]: 1e12 MPa is a thousand times diamond's shear modulus, and a product of two such
+   * values (the tangent times a length scale squared) still fits a double.
+   */
+  const double max_coefficient = 1e12;
+  /**
+   * The smallest shear modulus [MPa]: with mu -> 0 the deviatoric stiffness vanishes and the
+   * linear system is singular (1e-400 reads as 0).
+   */
+  const double min_shear_modulus = 1e-12;
+
+  /** The largest boundary id: numbers::internal_face_boundary_id is reserved by deal.II. */
+  const unsigned long max_boundary_id = dealii::numbers::internal_face_boundary_id - 1ul;
+  /** The largest material id: numbers::invalid_material_id is reserved by deal.II. */
+  const unsigned long max_material_id = dealii::numbers::invalid_material_id - 1ul;
+
+  /**
+   * One id: decimal digits only (no sign, point or exponent), at most @p max. InputError
+   * naming @p where otherwise.
+   */
+  unsigned int
+  parse_id(const std::string &word, const std::string &where, const unsigned long max);
+
+  /** Ids separated by commas or blanks, each as parse_id(), none twice. */
+  std::vector<unsigned int>
+  parse_id_list(const std::string &text, const std::string &where, const unsigned long max);
+
+  /** "id component value [curve]" entries separated by ';'. */
+  std::vector<BoundaryEntry>
+  parse_entries(const std::string &text, const std::string &name, const bool with_component);
+
+  /** What declare_parameters() declared, in order, for the reference listing. */
+  std::vector<ParameterDescription> &
+  catalog();
+
+  /** The subsections entered by enter() and not yet left, outermost first. */
+  std::vector<std::string> &
+  section_path();
+
+  /** prm.enter_subsection(@p name), remembered for the catalog. */
+  void
+  enter(dealii::ParameterHandler &prm, const std::string &name);
+
+  /** prm.leave_subsection(), likewise. */
+  void
+  leave(dealii::ParameterHandler &prm);
+
+  /** prm.declare_entry(), and the entry's description appended to catalog(). */
+  void
+  declare(dealii::ParameterHandler            &prm,
+          const std::string                   &name,
+          const std::string                   &default_value,
+          const dealii::Patterns::PatternBase &pattern,
+          const std::string                   &help);
+} // namespace thrombosim::parameters_internal
