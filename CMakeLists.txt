@@ -41,7 +41,12 @@ add_library(thrombosim_lib
   source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
-  source/problems/analytic.cc
+  source/problems/analytic/common.cc
+  source/problems/analytic/terzaghi.cc
+  source/problems/analytic/linear_displacement_control.cc
+  source/problems/analytic/permeation.cc
+  source/problems/analytic/finite_strain_1d.cc
+  source/problems/analytic/prestretched_tube.cc
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
   source/problems/material_point.cc

@@ -260,7 +260,7 @@ namespace thrombosim
           // The stretches of stress-controlled axes are determined: at the reference state the
           // ground substance's tangent on k such axes is lambda 1 1^T + 2 mu I, with
           // determinant (2 mu)^(k-1) (2 mu + k lambda) > 0, since Material/Ground substance/mu
-          // is at least 1e-12 MPa by its range (parameters.cc).
+          // is at least 1e-12 MPa by its range (parameter_declarations.cc).
         }
 
       const auto base_concentration = [&](const std::string &solute, const double constant) {
