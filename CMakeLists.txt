@@ -34,12 +34,19 @@ add_library(thrombosim_lib
   source/io/material_parameters.cc
   source/io/output_files.cc
   source/io/parameters.cc
+  source/io/parameter_declarations.cc
+  source/io/parameter_parsing.cc
   source/io/parameter_reference.cc
   source/io/reports.cc
   source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
-  source/problems/analytic.cc
+  source/problems/analytic/common.cc
+  source/problems/analytic/terzaghi.cc
+  source/problems/analytic/linear_displacement_control.cc
+  source/problems/analytic/permeation.cc
+  source/problems/analytic/finite_strain_1d.cc
+  source/problems/analytic/prestretched_tube.cc
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
   source/problems/material_point.cc
