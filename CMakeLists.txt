@@ -49,6 +49,7 @@ add_library(thrombosim_lib
   source/problems/analytic/prestretched_tube.cc
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
+  source/problems/mixture_problem_diagnostics.cc
   source/problems/material_point.cc
   source/problems/vessel_mesh.cc
 )
