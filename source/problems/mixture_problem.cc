@@ -556,12 +556,15 @@ namespace thrombosim
             commit_history();
             if (step % par.output.vtu_every == 0 || stepper.at_must_point() || stepper.finished())
               writer.write(step, solution_ghosted, step_data);
-            const double       elapsed = timer.wall_time();
-            const double       eta = remaining_wall_time(ts, stepper.next_step(), elapsed / step);
+            const double elapsed = timer.wall_time();
+            const double steps_left =
+              stepper.finished() ? 0. : remaining_steps(ts, stepper.next_step());
+            const double       eta = steps_left * elapsed / step;
             std::ostringstream s;
             s << "step " << std::setw(5) << step << "  t = " << scientific(step_data.time)
               << " s  dt = " << scientific(dt) << " s  Newton " << its << "  elapsed " << std::fixed
-              << std::setprecision(1) << elapsed << " s  ETA " << eta << " s";
+              << std::setprecision(1) << elapsed << " s  ETA " << eta << " s ("
+              << std::setprecision(0) << steps_left << " steps)";
             log_progress(s.str());
             if (!history_report.empty() && log.is_open())
               log << "  " << history_report << '\n';

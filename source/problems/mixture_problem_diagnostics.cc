@@ -91,13 +91,10 @@ namespace thrombosim
 
   template <int dim>
   double
-  MixtureProblem<dim>::remaining_wall_time(const TimeStepper::Settings &ts,
-                                           const double                 dt_next,
-                                           const double                 seconds_per_step) const
+  MixtureProblem<dim>::remaining_steps(const TimeStepper::Settings &ts, const double dt_next) const
   {
     // Steps left if the step grows by the growth factor up to the largest step between the
-    // must-points ahead and restarts from the initial step at each (cuts ignored), times the
-    // wall time a step has taken so far.
+    // must-points ahead and restarts from the initial step at each (cuts ignored).
     const double g         = ts.growth;
     const auto   steps_for = [&](const double L, const double dt0, const double M) {
       if (L <= 0.)
@@ -137,7 +134,7 @@ namespace thrombosim
           if (std::abs(m - seg.start) <= 1e-12 * std::max(1., std::abs(m)))
             dt0 = seg.initial_step;
       }
-    return std::max(0., steps) * seconds_per_step;
+    return std::max(0., steps);
   }
 
 

@@ -966,8 +966,7 @@ TEST(CommandLine, TerminalProgressAndMessages)
   // "done:" starts a line (after the progress line was cleared) and ends with a newline.
   const auto done = text.find("done:");
   ASSERT_NE(done, std::string::npos) << text;
-  EXPECT_TRUE(text.substr(done - 3, 3) == "\033[K" ||
-              text[done - 1] == '\n')
+  EXPECT_TRUE(text.substr(done - 3, 3) == "\033[K" || text[done - 1] == '\n')
     << text.substr(done > 40 ? done - 40 : 0, 60);
   EXPECT_NE(text.find('\n', done), std::string::npos);
   // A fatal error after progress lines is not glued onto them.
@@ -986,4 +985,33 @@ TEST(CommandLine, TerminalProgressAndMessages)
   EXPECT_TRUE(line_start != std::string::npos &&
               (cr == std::string::npos || cr < line_start || cr + 1 >= err - 1))
     << t2.substr(err > 80 ? err - 80 : 0, 120);
+}
+
+// Requirement (issue 9): the ETA is right from the start, also while the step still grows:
+// it is the remaining steps of the step-growth model (printed with it) times the wall time
+// per step. The predicted steps, at every tenth step of a run with growing steps and
+// must-points (examples/terzaghi), are within 25 % of the steps the run then took (the
+// old estimate, elapsed / t * (T - t), was off by orders while the step grew).
+TEST(CommandLine, EtaFromTheStepModel)
+{
+  const fs::path d = scratch("eta");
+  const Result   r = run_cli("run " + source_dir() + "/examples/terzaghi/terzaghi.prm -o " +
+                             (d / "out").string() + " --set Output/VTU=false",
+                           d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream  log(read_text((d / "out" / "log.txt").string()));
+  std::vector<double> predicted;
+  for (std::string line; std::getline(log, line);)
+    {
+      const auto open = line.find(" s ("), close = line.find(" steps)");
+      if (line.rfind("step ", 0) == 0 && open != std::string::npos && close != std::string::npos)
+        predicted.push_back(std::stod(line.substr(open + 4, close - open - 4)));
+    }
+  ASSERT_GT(predicted.size(), 50u);
+  const std::size_t n = predicted.size();
+  for (std::size_t k = 0; k + 10 < n; k += 10)
+    {
+      const double actual = n - 1 - k;
+      EXPECT_NEAR(predicted[k], actual, 0.25 * actual) << "after step " << k + 1;
+    }
 }

@@ -146,11 +146,9 @@ namespace thrombosim
     /** Refuses (InputError) a run that needs more than Time/Maximum steps. */
     void
     check_step_count(const TimeStepper::Settings &ts) const;
-    /** The estimated wall time left [s]. */
+    /** The estimated number of steps left (the ETA is that times the wall time per step). */
     double
-    remaining_wall_time(const TimeStepper::Settings &ts,
-                        const double                 dt_next,
-                        const double                 seconds_per_step) const;
+    remaining_steps(const TimeStepper::Settings &ts, const double dt_next) const;
     /** Progress on a terminal (rank 0, not quiet, Output/Progress). */
     bool        tty = false;
     std::string progress_text;
