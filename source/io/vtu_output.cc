@@ -57,7 +57,6 @@ namespace thrombosim
     const unsigned int sig_i[6] = {0, 1, 2, 0, 1, 0}, sig_j[6] = {0, 1, 2, 1, 2, 2};
     const unsigned int zz      = disc.axisymmetric ? 1 : 2;
     const unsigned int n_cells = disc.tria.n_active_cells();
-    const unsigned int n_comp  = dim + 1 + disc.n_solutes;
     // J, p, sigma (6), w (dim), per solute: j (dim), d_zz; then region.
     const unsigned int n_base = 2 + n_sig + dim;
     // With fibres: rho_f, rho_c, phi_s and the mass-weighted mean stretch of each family's

@@ -95,6 +95,32 @@ end
     for (const auto &w : words)
       EXPECT_NE(r.err.find(w), std::string::npos) << "missing '" << w << "' in: " << r.err;
   }
+  /**
+   * The largest difference of two tables of the same shape, per column relative to the
+   * column's largest value, floored at 1e-6 of the table's largest value: a column that is
+   * zero up to round-off (a reaction on a free direction) has no relative precision of its own.
+   */
+  double
+  worst_column_difference(const std::vector<std::vector<double>> &a,
+                          const std::vector<std::vector<double>> &b)
+  {
+    std::vector<double> scale(a[0].size(), 0.);
+    double              overall = 0.;
+    for (const auto &r : a)
+      for (std::size_t c = 1; c < r.size(); ++c)
+        {
+          scale[c] = std::max(scale[c], std::abs(r[c]));
+          overall  = std::max(overall, std::abs(r[c]));
+        }
+    for (double &sc : scale)
+      sc = std::max(sc, 1e-6 * overall);
+    double worst = 0.;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (std::size_t c = 0; c < a[i].size(); ++c)
+        if (scale[c] > 1e-30)
+          worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale[c]);
+    return worst;
+  }
 } // namespace
 
 // Requirement: an unknown parameter is named, with the file and line, and the run fails.
@@ -377,23 +403,7 @@ end
       const auto b = read_csv_rows((d / "np2" / f).string());
       ASSERT_EQ(a.size(), b.size()) << f;
       ASSERT_GT(a.size(), 3u);
-      // Per column, floored at 1e-6 of the table's largest value: a column that is zero up to
-      // round-off (a reaction on a free direction) has no relative precision of its own.
-      std::vector<double> scale(a[0].size(), 0.);
-      double              overall = 0.;
-      for (const auto &r : a)
-        for (std::size_t c = 1; c < r.size(); ++c)
-          {
-            scale[c] = std::max(scale[c], std::abs(r[c]));
-            overall  = std::max(overall, std::abs(r[c]));
-          }
-      for (double &sc : scale)
-        sc = std::max(sc, 1e-6 * overall);
-      double worst = 0.;
-      for (std::size_t i = 0; i < a.size(); ++i)
-        for (std::size_t c = 0; c < a[i].size(); ++c)
-          if (scale[c] > 1e-30)
-            worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale[c]);
+      const double worst = worst_column_difference(a, b);
       std::cout << f << ": largest np=1 vs np=2 difference " << worst << " of column scale"
                 << std::endl;
       EXPECT_LT(worst, 1e-9) << f;
@@ -929,21 +939,7 @@ TEST(ParallelThrombus, TwoRanksGiveTheOneRankAnswer)
       const auto b = read_csv_rows((d / "np2" / f).string());
       ASSERT_EQ(a.size(), b.size()) << f;
       ASSERT_GT(a.size(), 10u);
-      std::vector<double> scale(a[0].size(), 0.);
-      double              overall = 0.;
-      for (const auto &r : a)
-        for (std::size_t c = 1; c < r.size(); ++c)
-          {
-            scale[c] = std::max(scale[c], std::abs(r[c]));
-            overall  = std::max(overall, std::abs(r[c]));
-          }
-      for (double &sc : scale)
-        sc = std::max(sc, 1e-6 * overall);
-      double worst = 0.;
-      for (std::size_t i = 0; i < a.size(); ++i)
-        for (std::size_t c = 0; c < a[i].size(); ++c)
-          if (scale[c] > 1e-30)
-            worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale[c]);
+      const double worst = worst_column_difference(a, b);
       std::cout << "thrombus " << f << ": largest np=1 vs np=2 difference " << worst
                 << " of column scale" << std::endl;
       EXPECT_LT(worst, 1e-8) << f;
