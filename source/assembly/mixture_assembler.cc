@@ -249,9 +249,6 @@ namespace thrombosim
     const unsigned int                        nq    = fv.n_quadrature_points;
     std::vector<dealii::Vector<double>>      &vals  = scratch_values;
     std::vector<std::vector<Tensor<1, dim>>> &grads = scratch_gradients;
-    resize_point_data<dim>(nq, disc.n_components, vals, grads);
-    fv.get_function_values(state_ghosted, vals);
-    fv.get_function_gradients(state_ghosted, grads);
     // Per-dof shape data at one quadrature point: the value and the 3D-embedded gradient.
     std::vector<unsigned int> &comp  = scratch.comp;
     std::vector<double>       &N_val = scratch.N_val;
@@ -280,6 +277,9 @@ namespace thrombosim
         return;
       }
 
+    resize_point_data<dim>(nq, disc.n_components, vals, grads);
+    fv.get_function_values(state_ghosted, vals);
+    fv.get_function_gradients(state_ghosted, grads);
     const auto hist = history.get_data(cell);
     for (unsigned int q = 0; q < nq; ++q)
       {

@@ -147,7 +147,8 @@ namespace thrombosim
       },
       0.,
       step_data.T_a,
-      false);
+      false,
+      true); // the wall's stress from its three-field kernel
 
     names.assign(dim, "u");
     names.push_back("p_tilde");

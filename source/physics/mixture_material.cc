@@ -122,10 +122,10 @@ namespace thrombosim::physics
         reaction.phi_s = s.phi_s0;
         return;
       }
+    std::array<double, 10> key{};
     if (fc != nullptr)
       {
-        const std::array<double, 10> key = {
-          {C[0][0], C[1][1], C[2][2], C[0][1], C[0][2], C[1][2], c_pl, c_fb, react_dt, T_a}};
+        key = {{C[0][0], C[1][1], C[2][2], C[0][1], C[0][2], C[1][2], c_pl, c_fb, react_dt, T_a}};
         if (fc->valid && std::memcmp(key.data(), fc->key.data(), sizeof(key)) == 0 &&
             (fc->trial_matches || !write_trial))
           {
@@ -133,17 +133,17 @@ namespace thrombosim::physics
             reaction = fc->reaction;
             return;
           }
-        fibre_matrix->evaluate(
-          C, c_pl, c_fb, react_dt, state->old, r, reaction, write_trial ? &state->trial : nullptr);
+      }
+    fibre_matrix->evaluate(
+      C, c_pl, c_fb, react_dt, state->old, r, reaction, write_trial ? &state->trial : nullptr);
+    if (fc != nullptr)
+      {
         fc->valid         = true;
         fc->trial_matches = write_trial;
         fc->key           = key;
         fc->r             = r;
         fc->reaction      = reaction;
-        return;
       }
-    fibre_matrix->evaluate(
-      C, c_pl, c_fb, react_dt, state->old, r, reaction, write_trial ? &state->trial : nullptr);
   }
 
 

@@ -82,7 +82,8 @@ namespace thrombosim
      * cells that @p select accepts and calls point(cell, fv, q, values, e, history) there,
      * then cell_done(cell) after each cell. The fibres react over @p react_dt (0: the stored
      * history as it is) and, if @p write_trial, leave their end-of-step values in the trial
-     * block.
+     * block. With @p wall_stress, wall points carry the three-field kernel's stress (the
+     * output); otherwise the kernel is not run.
      */
     template <typename Select, typename Point, typename CellDone>
     void
@@ -92,7 +93,8 @@ namespace thrombosim
                    const CellDone &cell_done,
                    const double    react_dt,
                    const double    T_a,
-                   const bool      write_trial);
+                   const bool      write_trial,
+                   const bool      wall_stress = false);
 
     /** True if @p cell is assembled by the wall kernel (a solid cell of the decoupled law). */
     bool
@@ -250,7 +252,8 @@ namespace thrombosim
                                         const CellDone &cell_done,
                                         const double    react_dt,
                                         const double    T_a,
-                                        const bool      write_trial)
+                                        const bool      write_trial,
+                                        const bool      wall_stress)
   {
     dealii::hp::FEValues<dim>                        &hp_fe_values = cell_values();
     std::vector<dealii::Vector<double>>              &vals         = scratch_values;
@@ -266,7 +269,8 @@ namespace thrombosim
           fv.get_function_values(ghosted, vals);
           fv.get_function_gradients(ghosted, grads);
           const auto hist = history.get_data(cell);
-          const bool wall = is_wall(cell);
+          // The wall kernel's stress only where it is read (the output).
+          const bool wall = wall_stress && is_wall(cell);
           if (wall)
             evaluate_wall_cell(cell, fv, ghosted, false);
           for (unsigned int q = 0; q < nq; ++q)
