@@ -227,6 +227,14 @@ def summary(run_dir):
             "collagen_anisotropy_wall": aniso,
             "axial_permeance": float((w * kzz).sum()),
         })
+        # From amounts.csv (C++, io/reports.cc): the interface tractions and the modulus.
+        for c in ("interface_max_shear", "interface_max_normal", "axial_modulus_midplane"):
+            if c in acol:
+                out[-1][c] = arows[j, acol[c]]
+        if "axial_modulus_midplane" in acol:
+            # The section's axial stiffness E A, A the current mid-plane area pi (R + u_r)^2.
+            r_out = radii[-1] + rows[i, col[f"{names[-1]}_ur"]]
+            out[-1]["axial_stiffness_section"] = arows[j, acol["axial_modulus_midplane"]] * math.pi * r_out ** 2
     return out
 
 

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace thrombosim
@@ -69,18 +70,10 @@ namespace thrombosim
         Point<dim> x;
         for (unsigned int d = 0; d < dim; ++d)
           x[d] = par.output.probes[k].x[d];
-        // Only the search may say that the point is not in (this rank's part of) the mesh.
-        std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> cp;
-        try
-          {
-            cp = GridTools::find_active_cell_around_point(disc.mapping, disc.dof_handler, x);
-          }
-        catch (const std::exception &)
-          {
-            continue;
-          }
-        if (cp.first.state() != IteratorState::valid || !cp.first->is_locally_owned())
+        const ProbeLocation &loc = locate_probe(k, x);
+        if (!loc.here)
           continue;
+        const auto cp = std::make_pair(loc.cell, loc.unit_point);
         try
           {
             const Quadrature<dim> qx(GeometryInfo<dim>::project_to_unit_cell(cp.second));
@@ -117,17 +110,7 @@ namespace thrombosim
               }
             if (material.fibres() && !disc.is_solid(cp.first))
               {
-                // The quadrature point of the cell nearest to the probe.
-                FEValues<dim> fq(disc.mapping[0],
-                                 cp.first->get_fe(),
-                                 disc.quadrature[0],
-                                 update_quadrature_points);
-                fq.reinit(cp.first);
-                unsigned int best = 0;
-                for (unsigned int q = 1; q < fq.n_quadrature_points; ++q)
-                  if (fq.quadrature_point(q).distance(x) < fq.quadrature_point(best).distance(x))
-                    best = q;
-                const auto &st = *assembler.point_history(cp.first, best).fibres;
+                const auto &st = *assembler.point_history(cp.first, loc.nearest_point).fibres;
                 const bool  tr = st.trial.valid; // the step's end state
                 double     *fo = out + n_basic;
                 fo[2]          = tr ? st.trial.phi_s : st.old.phi_s;
@@ -163,20 +146,48 @@ namespace thrombosim
         for (unsigned int j = 0; j < n_per_probe; ++j)
           local[k * n_per_probe + j] /= found[k];
       }
-
-    Utilities::MPI::sum(local, disc.mpi, local);
-    Utilities::MPI::sum(found, disc.mpi, found);
-    for (unsigned int k = 0; k < found.size(); ++k)
-      {
-        if (found[k] == 0.)
-          throw InputError("Output/Probes: point '" + par.output.probes[k].name +
-                           "' is outside the mesh");
-        for (unsigned int j = 0; j < n_per_probe; ++j)
-          local[k * n_per_probe + j] /= found[k];
-      }
     return local;
   }
 
+
+
+  template <int dim>
+  const typename Reports<dim>::ProbeLocation &
+  Reports<dim>::locate_probe(const unsigned int k, const Point<dim> &x) const
+  {
+    // The mesh does not move under the probes (they are referential points): search once.
+    if (probe_locations.size() != par.output.probes.size())
+      probe_locations.assign(par.output.probes.size(), ProbeLocation());
+    ProbeLocation &loc = probe_locations[k];
+    if (loc.searched)
+      return loc;
+    loc.searched = true;
+    // Only the search may say that the point is not in (this rank's part of) the mesh.
+    std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> cp;
+    try
+      {
+        cp = GridTools::find_active_cell_around_point(disc.mapping, disc.dof_handler, x);
+      }
+    catch (const std::exception &)
+      {
+        return loc;
+      }
+    if (cp.first.state() != IteratorState::valid || !cp.first->is_locally_owned())
+      return loc;
+    loc.here       = true;
+    loc.cell       = cp.first;
+    loc.unit_point = cp.second;
+    // The quadrature point of the cell nearest to the probe (its fibre history).
+    FEValues<dim> fq(disc.mapping[0],
+                     cp.first->get_fe(),
+                     disc.quadrature[0],
+                     update_quadrature_points);
+    fq.reinit(cp.first);
+    for (unsigned int q = 1; q < fq.n_quadrature_points; ++q)
+      if (fq.quadrature_point(q).distance(x) < fq.quadrature_point(loc.nearest_point).distance(x))
+        loc.nearest_point = q;
+    return loc;
+  }
 
 
   template <int dim>
@@ -286,6 +297,128 @@ namespace thrombosim
 
 
   template <int dim>
+  std::vector<double>
+  Reports<dim>::interface_and_section(const Vector &ghosted, const StepData &step)
+  {
+    // (1) The traction the thrombus carries on its interface with a solid region: at the
+    // layer of quadrature points nearest to each interface face of a mixture cell,
+    // t = sigma n with the total Cauchy stress (solid and fluid) and n the current unit
+    // normal out of the thrombus (n ~ F^-T N); its normal part t.n (positive: pulling the
+    // thrombus off the wall) and its shear |t - (t.n) n|, the largest of each.
+    // (2) The axial tangent modulus of the thrombus section at the mid-plane z = 0: the
+    // current-volume mean of the solid's spatial tangent c_zzzz = J^-1 F_zA F_zB F_zC F_zD
+    // CC_ABCD over the mixture cells touching z = 0.
+    const physics::PointLayout &L  = material.layout();
+    const unsigned int          zz = disc.axisymmetric ? 1 : 2;
+    double max_shear = -std::numeric_limits<double>::max(), max_normal = max_shear;
+    double modulus = 0., volume = 0.;
+    std::vector<Tensor<1, 3>> normals; // per face of the present cell (zero: not interface)
+    bool                      midplane = false;
+    assembler.for_each_point(
+      ghosted,
+      [&](const auto &cell) {
+        if (disc.is_solid(cell))
+          return false;
+        normals.assign(GeometryInfo<dim>::faces_per_cell, Tensor<1, 3>());
+        bool interface = false;
+        midplane       = false;
+        for (const auto f : cell->face_indices())
+          {
+            const auto face = cell->face(f);
+            if (face->at_boundary())
+              {
+                if (std::abs(face->center()[dim - 1]) < 1e-9 * cell->diameter())
+                  midplane = true;
+                continue;
+              }
+            const auto nb = cell->neighbor(f);
+            if (!nb->is_active() || nb->active_fe_index() != 1) // not a solid region
+              continue;
+            // The face's reference unit normal, outward from the cell.
+            Tensor<1, dim> N;
+            if constexpr (dim == 2)
+              {
+                const Tensor<1, 2> t = face->vertex(1) - face->vertex(0);
+                N                    = Tensor<1, 2>({t[1], -t[0]});
+              }
+            else
+              N = cross_product_3d(face->vertex(3) - face->vertex(0),
+                                   face->vertex(2) - face->vertex(1));
+            if (N * (face->center() - cell->center()) < 0.)
+              N = -N;
+            for (unsigned int d = 0; d < dim; ++d)
+              normals[f][d] = N[d] / N.norm();
+            interface = true;
+          }
+        return interface || midplane;
+      },
+      [&](const auto        &cell,
+          const auto        &fv,
+          const unsigned int q,
+          const auto &,
+          const physics::PointEvaluation &e,
+          const physics::PointHistory &) {
+        const Tensor<2, 3> F = e.F;
+        if (midplane)
+          {
+            double c = 0.;
+            for (unsigned int A = 0; A < 3; ++A)
+              for (unsigned int B = 0; B < 3; ++B)
+                for (unsigned int C = 0; C < 3; ++C)
+                  for (unsigned int D = 0; D < 3; ++D)
+                    c += F[zz][A] * F[zz][B] * F[zz][C] * F[zz][D] * e.CC[A][B][C][D];
+            const double dv = e.J * fv.JxW(q) * disc.weight(fv.quadrature_point(q));
+            modulus += c / e.J * dv;
+            volume += dv;
+          }
+        const Point<dim> &xi = fv.get_quadrature().point(q);
+        for (const auto f : cell->face_indices())
+          {
+            if (normals[f].norm() == 0.)
+              continue;
+            // Only the layer of points nearest to the face (in the unit cell).
+            const unsigned int d    = f / 2;
+            const double       dist = std::abs(xi[d] - (f % 2));
+            bool               near = true;
+            for (unsigned int r = 0; r < fv.n_quadrature_points; ++r)
+              if (std::abs(fv.get_quadrature().point(r)[d] - (f % 2)) < dist - 1e-12)
+                near = false;
+            if (!near)
+              continue;
+            Tensor<2, 3> P = F * Tensor<2, 3>(e.S);
+            for (unsigned int a = 0; a < 3; ++a)
+              for (unsigned int b = 0; b < 3; ++b)
+                P[a][b] += e.out[L.P_fluid + 3 * a + b];
+            const Tensor<2, 3> sigma = (1. / e.J) * (P * transpose(F));
+            Tensor<1, 3>       n     = transpose(invert(F)) * normals[f];
+            n /= n.norm();
+            const Tensor<1, 3> t  = sigma * n;
+            const double       tn = t * n;
+            max_normal            = std::max(max_normal, tn);
+            max_shear             = std::max(max_shear, (t - tn * n).norm());
+          }
+      },
+      [](const auto &) {},
+      step.reaction_dt,
+      step.T_a,
+      true);
+    max_shear  = Utilities::MPI::max(max_shear, disc.mpi);
+    max_normal = Utilities::MPI::max(max_normal, disc.mpi);
+    modulus    = Utilities::MPI::sum(modulus, disc.mpi);
+    volume     = Utilities::MPI::sum(volume, disc.mpi);
+    std::vector<double> v;
+    if (!par.mesh.solid_regions.empty())
+      {
+        v.push_back(max_shear);
+        v.push_back(max_normal);
+      }
+    if (par.mesh.type == "vessel")
+      v.push_back(volume > 0. ? modulus / volume : 0.);
+    return v;
+  }
+
+
+  template <int dim>
   void
   Reports<dim>::set_up_tables()
   {
@@ -344,6 +477,11 @@ namespace thrombosim
     if (material.fibres())
       for (const char *c : {"mixture_volume", "solid_volume", "fibrin", "collagen"})
         summary.amounts.columns.push_back(c);
+    if (!par.mesh.solid_regions.empty())
+      for (const char *c : {"interface_max_shear", "interface_max_normal"})
+        summary.amounts.columns.push_back(c);
+    if (par.mesh.type == "vessel")
+      summary.amounts.columns.push_back("axial_modulus_midplane");
   }
 
 
@@ -357,7 +495,9 @@ namespace thrombosim
     const unsigned int        n_per_probe = this->n_per_probe();
     const std::vector<double> local       = probe_values(ghosted);
     const std::vector<double> bvals       = boundary_values(solution, step);
-    const std::vector<double> amounts     = this->amounts(ghosted, step);
+    std::vector<double>       amounts     = this->amounts(ghosted, step);
+    const std::vector<double> section     = interface_and_section(ghosted, step);
+    amounts.insert(amounts.end(), section.begin(), section.end());
     if (summary.probes.columns.empty())
       set_up_tables();
     std::vector<double> row{step.time};

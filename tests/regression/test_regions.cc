@@ -183,3 +183,115 @@ end
   EXPECT_NEAR(s.amounts.at(0, "s@2"), second, 1e-15);
   EXPECT_NEAR(s.amounts.at(0, "fluid_volume@2"), 0.8 * 0.5, 1e-14);
 }
+
+// Requirement (summary.csv's detachment indicators): a mixture block (x < 1) bonded to a
+// solid block (x > 1), pressed by a follower pressure p on x = 2, every other face on rollers
+// (confined: uniaxial strain, so that each block is homogeneous whatever its material) and
+// the fluid draining at x = 0. At equilibrium both blocks carry sigma_xx = -p (the balance of
+// forces): the interface carries the normal traction -p (compression) and no shear.
+TEST(Regions, InterfaceTractionOfAUniaxialStack)
+{
+  const RunSummary  s      = run_text(R"(
+subsection Problem
+  set Geometry = 3d
+end
+subsection Mesh
+  set Type = box
+  set Box size = 2, 1, 1
+  set Box subdivisions = 4, 1, 1
+  set Region boxes = 1: 1 2 0 1 0 1
+  set Solid regions = 1
+  set Interface id = 100
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.05
+    set lambda = 0.1
+  end
+  subsection Permeability
+    set p0 = 1
+    set p1 = 0
+  end
+  subsection Solid region
+    set mu = 0.2
+    set lambda = 0.3
+  end
+end
+subsection Newton
+  set Residual tolerance = 1e-10
+  set Absolute residual = 1e-18
+end
+subsection Time
+  set End time = 200
+  set Initial step = 1
+  set Maximum step = 20
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 5 1
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 2 y 0; 3 y 0; 4 z 0; 5 z 0
+  set Pressure = 1 0.01 ramp
+  set Fluid pressure = 0 0
+end
+)");
+  const std::size_t last   = s.amounts.rows.size() - 1;
+  const double      normal = s.amounts.at(last, "interface_max_normal");
+  const double      shear  = s.amounts.at(last, "interface_max_shear");
+  std::cout << "interface normal traction " << normal << " (closed form -0.01), shear " << shear
+            << "; at t = " << s.amounts.at(1, "time") << " "
+            << s.amounts.at(1, "interface_max_normal") << std::endl;
+  EXPECT_NEAR(normal, -0.01, 1e-8);
+  EXPECT_LT(shear, 1e-10);
+  // During the ramp the load is smaller: the column follows the state, it is not a constant.
+  EXPECT_GT(s.amounts.at(1, "interface_max_normal"), -0.005);
+  EXPECT_LT(s.amounts.at(1, "interface_max_normal"), -0.0005);
+}
+
+// Requirement (summary.csv's stiffness index): on the undeformed vessel the mid-plane axial
+// modulus is the ground substance's c_zzzz at F = I, lambda + 2 mu.
+TEST(Regions, MidplaneModulusOfTheUndeformedVessel)
+{
+  for (const char *geometry : {"axisymmetric", "3d"})
+    {
+      const RunSummary s       = run_text(std::string(R"(
+subsection Problem
+  set Geometry = )") + geometry + R"(
+end
+subsection Mesh
+  set Type = vessel
+  set Solid regions = 1
+  set Interface id = 100
+  subsection Vessel
+    set Thrombus radial cells = 2
+    set Wall radial cells     = 1
+    set Thrombus axial cells  = 2
+    set Wall axial cells      = 1
+  end
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.03
+    set lambda = 0.07
+  end
+end
+subsection Time
+  set End time = 1
+  set Initial step = 1
+end
+subsection Boundary conditions
+  set Displacement = )" +
+                                    std::string(std::string(geometry) == "3d" ?
+                                                  "0 z 0; 5 x 0; 5 y 0; 5 z 0; 6 x 0; 7 y 0" :
+                                                  "0 z 0; 5 r 0; 5 z 0") +
+                                    R"(
+  set Fluid pressure = 2 0
+end
+)");
+      const double     modulus = s.amounts.at(0, "axial_modulus_midplane");
+      std::cout << geometry << ": mid-plane axial modulus " << modulus << " (lambda + 2 mu = 0.13)"
+                << std::endl;
+      EXPECT_NEAR(modulus, 0.13, 1e-12) << geometry;
+      EXPECT_NEAR(s.amounts.at(0, "interface_max_normal"), 0., 1e-14) << geometry;
+    }
+}

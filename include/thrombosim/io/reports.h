@@ -6,7 +6,8 @@
  * (the fields, J and per solute c and d_zz at named points; with fibres rho_f, rho_c, phi_s
  * and the 45 + 45 densities per direction), boundaries.csv (reaction forces and outflows from
  * the unconstrained residual) and amounts.csv (fluid volume, solute amounts, with fibres the
- * mixture and solid volumes and the fibre masses). Each is written atomically after every
+ * mixture and solid volumes and the fibre masses; with solid regions the largest interface
+ * tractions; on a vessel mesh the mid-plane axial modulus). Each is written atomically after every
  * step.
  */
 
@@ -52,6 +53,19 @@ namespace thrombosim
     const std::vector<dealii::types::material_id> mixture_ids;
     RunSummary                                   &summary;
 
+    /** Where a probe lies on this rank, found once (the mesh is fixed during a run). */
+    struct ProbeLocation
+    {
+      bool                                                   searched = false;
+      bool                                                   here     = false;
+      typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+      dealii::Point<dim>                                     unit_point;
+      unsigned int                                           nearest_point = 0;
+    };
+    mutable std::vector<ProbeLocation> probe_locations;
+    const ProbeLocation &
+    locate_probe(const unsigned int k, const dealii::Point<dim> &x) const;
+
     /** The values at each probe, n_per_probe() per probe. */
     std::vector<double>
     probe_values(const Vector &ghosted) const;
@@ -70,6 +84,14 @@ namespace thrombosim
     /** The amounts of the mixture (totals, per region, fibres). */
     std::vector<double>
     amounts(const Vector &ghosted, const StepData &step);
+
+    /**
+     * Where the mesh has solid regions, the largest shear and normal traction on the
+     * interface of the mixture with them; on a vessel mesh, the axial modulus of the
+     * mid-plane section (see interface_and_section in reports.cc and doc/thrombus.md).
+     */
+    std::vector<double>
+    interface_and_section(const Vector &ghosted, const StepData &step);
 
     void
     set_up_tables();
