@@ -6,6 +6,8 @@
  *   thrombosim point FILE.prm [-o DIR] [--set ...]
  *   thrombosim parameters [--markdown]
  *   thrombosim --help | -h | --version
+ * run, check and point also take --threads N: the threads of each MPI rank's assembly
+ * (default: the node's cores shared among its ranks; DEAL_II_NUM_THREADS caps it).
  */
 
 #include <deal.II/base/config.h>
@@ -16,6 +18,7 @@
 #include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -26,7 +29,9 @@ namespace
                       "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim point FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim parameters [--markdown]\n"
-                      "  thrombosim --help | -h | --version\n";
+                      "  thrombosim --help | -h | --version\n"
+                      "run, check and point also take --threads N (threads per MPI rank; default:\n"
+                      "the node's cores shared among its ranks).\n";
 
 #ifndef THROMBOSIM_VERSION
 #  define THROMBOSIM_VERSION "unknown"
@@ -51,12 +56,38 @@ namespace
     std::cerr << "thrombosim: error: " << line << std::endl;
     return code;
   }
+  /**
+   * The value of --threads in @p argv, before MPI starts (it fixes the threads per rank):
+   * invalid_unsigned_int without the option (deal.II then shares the node's cores among the
+   * ranks); @p error says what is wrong with a malformed one.
+   */
+  unsigned int
+  requested_threads(const int argc, char **argv, std::string &error)
+  {
+    for (int i = 2; i < argc; ++i)
+      if (std::strcmp(argv[i], "--threads") == 0)
+        {
+          const char *v   = i + 1 < argc ? argv[i + 1] : "";
+          char       *end = nullptr;
+          const long  n   = std::strtol(v, &end, 10);
+          if (*v == '\0' || *end != '\0' || n < 1 || n > 1024)
+            {
+              error =
+                std::string("--threads needs a number of threads from 1 to 1024, not '") + v + "'";
+              return 1;
+            }
+          return static_cast<unsigned int>(n);
+        }
+    return dealii::numbers::invalid_unsigned_int;
+  }
 } // namespace
 
 int
 main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  std::string                              threads_error;
+  const unsigned int                       threads = requested_threads(argc, argv, threads_error);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads);
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   if (argc < 2)
     {
@@ -123,6 +154,12 @@ main(int argc, char **argv)
                 throw thrombosim::InputError(
                   "--set 'Output/Directory=': the output directory must not be empty");
               options.overrides.push_back(o);
+            }
+          else if (a == "--threads")
+            {
+              if (!threads_error.empty())
+                throw thrombosim::InputError(threads_error);
+              ++i; // read before MPI started
             }
           else if (!a.empty() && a[0] == '-')
             throw thrombosim::InputError("unknown option '" + a +

@@ -4,6 +4,8 @@
  */
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/work_stream.h>
+#include <deal.II/grid/filtered_iterator.h>
 #include <deal.II/lac/full_matrix.h>
 
 #include <thrombosim/assembly/mixture_assembler.h>
@@ -74,34 +76,35 @@ namespace thrombosim
 
 
   template <int dim>
-  hp::FEValues<dim> &
-  MixtureAssembler<dim>::cell_values()
-  {
-    if (!cached_cell_values)
-      cached_cell_values =
-        std::make_unique<hp::FEValues<dim>>(disc.mapping,
-                                            disc.fe,
-                                            disc.quadrature,
-                                            update_values | update_gradients |
-                                              update_quadrature_points | update_JxW_values);
-    return *cached_cell_values;
-  }
+  MixtureAssembler<dim>::Scratch::Scratch(const Discretisation<dim> &disc)
+    : disc(disc)
+    , cell_values(disc.mapping,
+                  disc.fe,
+                  disc.quadrature,
+                  update_values | update_gradients | update_quadrature_points | update_JxW_values)
+    , face_values(disc.mapping,
+                  disc.fe,
+                  disc.face_quadrature,
+                  update_values | update_gradients | update_quadrature_points |
+                    update_normal_vectors | update_JxW_values)
+  {}
 
 
 
   template <int dim>
-  hp::FEFaceValues<dim> &
-  MixtureAssembler<dim>::face_values()
+  MixtureAssembler<dim>::Scratch::Scratch(const Scratch &other)
+    : Scratch(other.disc)
+  {}
+
+
+
+  template <int dim>
+  typename MixtureAssembler<dim>::Scratch &
+  MixtureAssembler<dim>::serial_scratch()
   {
-    if (!cached_face_values)
-      cached_face_values =
-        std::make_unique<hp::FEFaceValues<dim>>(disc.mapping,
-                                                disc.fe,
-                                                disc.face_quadrature,
-                                                update_values | update_gradients |
-                                                  update_quadrature_points | update_normal_vectors |
-                                                  update_JxW_values);
-    return *cached_face_values;
+    if (!main_scratch)
+      main_scratch = std::make_unique<Scratch>(disc);
+    return *main_scratch;
   }
 
 
@@ -182,42 +185,51 @@ namespace thrombosim
       *jacobian = 0.;
     residual = 0.;
 
-    FullMatrix<double>                   cell_matrix;
-    dealii::Vector<double>               cell_rhs;
-    std::vector<types::global_dof_index> dofs;
-    bool                                 failed = false;
-    std::string                          failure;
-    for (const auto &cell : disc.dof_handler.active_cell_iterators())
-      {
-        if (!cell->is_locally_owned())
-          continue;
+    // Cells in parallel threads (WorkStream: per-thread Scratch, the copier serial and in
+    // cell order, so that the sums are the same whatever the number of threads).
+    bool        failed = false;
+    std::string failure;
+    const auto  worker =
+      [&](const typename DoFHandler<dim>::active_cell_iterator &cell, Scratch &sc, CellCopy &copy) {
         const unsigned int n = cell->get_fe().n_dofs_per_cell();
-        cell_matrix.reinit(n, n);
-        cell_rhs.reinit(n);
-        dofs.resize(n);
-        cell->get_dof_indices(dofs);
+        copy.matrix.reinit(with_matrix ? n : 0, with_matrix ? n : 0);
+        copy.rhs.reinit(n);
+        copy.dofs.resize(n);
+        cell->get_dof_indices(copy.dofs);
+        copy.failed = false;
         try
           {
-            assemble_cell(cell, state_ghosted, with_matrix, step, cell_matrix, cell_rhs);
-            assemble_faces(cell, state_ghosted, with_matrix, step, cell_matrix, cell_rhs);
+            assemble_cell(cell, state_ghosted, with_matrix, step, sc, copy.matrix, copy.rhs);
+            assemble_faces(cell, state_ghosted, with_matrix, step, sc, copy.matrix, copy.rhs);
           }
         catch (const PhysicsError &ex)
           {
-            failed  = true;
-            failure = ex.what();
-            break;
+            copy.failed  = true;
+            copy.failure = ex.what();
           }
-        if (apply_constraints)
-          {
-            if (with_matrix)
-              bcs.constraints.distribute_local_to_global(
-                cell_matrix, cell_rhs, dofs, *jacobian, residual);
-            else
-              bcs.constraints.distribute_local_to_global(cell_rhs, dofs, residual);
-          }
-        else
-          residual.add(dofs, cell_rhs);
-      }
+      };
+    const auto copier = [&](const CellCopy &copy) {
+      if (copy.failed || failed)
+        {
+          if (!failed)
+            failure = copy.failure;
+          failed = true;
+          return;
+        }
+      if (apply_constraints)
+        {
+          if (with_matrix)
+            bcs.constraints.distribute_local_to_global(
+              copy.matrix, copy.rhs, copy.dofs, *jacobian, residual);
+          else
+            bcs.constraints.distribute_local_to_global(copy.rhs, copy.dofs, residual);
+        }
+      else
+        residual.add(copy.dofs, copy.rhs);
+    };
+    const auto cells = filter_iterators(disc.dof_handler.active_cell_iterators(),
+                                        IteratorFilters::LocallyOwnedCell());
+    WorkStream::run(cells.begin(), cells.end(), worker, copier, Scratch(disc), CellCopy());
 
     // Every rank learns of a failure anywhere, so that all of them cut the step together.
     if (with_matrix)
@@ -235,28 +247,29 @@ namespace thrombosim
                                        const Vector           &state_ghosted,
                                        const bool              with_matrix,
                                        const StepData         &step,
+                                       Scratch                &sc,
                                        FullMatrix<double>     &cell_matrix,
                                        dealii::Vector<double> &cell_rhs)
   {
     const physics::PointLayout &L            = material.layout();
     const unsigned int          nx           = L.n_inputs();
     const unsigned int          no           = L.n_outputs();
-    hp::FEValues<dim>          &hp_fe_values = cell_values();
+    hp::FEValues<dim>          &hp_fe_values = sc.cell_values;
     hp_fe_values.reinit(cell);
     const FEValues<dim>                      &fv    = hp_fe_values.get_present_fe_values();
     const auto                               &cfe   = cell->get_fe();
     const unsigned int                        n     = cfe.n_dofs_per_cell();
     const unsigned int                        nq    = fv.n_quadrature_points;
-    std::vector<dealii::Vector<double>>      &vals  = scratch_values;
-    std::vector<std::vector<Tensor<1, dim>>> &grads = scratch_gradients;
+    std::vector<dealii::Vector<double>>      &vals  = sc.vals;
+    std::vector<std::vector<Tensor<1, dim>>> &grads = sc.grads;
     // Per-dof shape data at one quadrature point: the value and the 3D-embedded gradient.
-    std::vector<unsigned int> &comp  = scratch.comp;
-    std::vector<double>       &N_val = scratch.N_val;
-    std::vector<Tensor<1, 3>> &gradN = scratch.gradN;
+    std::vector<unsigned int> &comp  = sc.comp;
+    std::vector<double>       &N_val = sc.N_val;
+    std::vector<Tensor<1, 3>> &gradN = sc.gradN;
     // d out / d dof_j, output-major (Dj[o * n + j]). For the stress outputs it holds the
     // whole linearised first Piola stress, solid part included (see Q below).
-    std::vector<double>      &Dj = scratch.Dj;
-    physics::PointEvaluation &e  = scratch.e;
+    std::vector<double>      &Dj = sc.Dj;
+    physics::PointEvaluation &e  = sc.e;
     comp.resize(n);
     N_val.resize(n);
     gradN.resize(n);
@@ -268,8 +281,8 @@ namespace thrombosim
       {
         // The venous wall: the condensed kernel's internal force r = dPi/du (this rhs holds
         // -R) and its exact tangent.
-        evaluate_wall_cell(cell, fv, state_ghosted, with_matrix);
-        const assembly::WallCellResult &wr = wall_scratch.result;
+        evaluate_wall_cell(cell, fv, state_ghosted, with_matrix, sc.wall);
+        const assembly::WallCellResult &wr = sc.wall.result;
         for (unsigned int i = 0; i < n; ++i)
           cell_rhs(i) -= wr.residual(i);
         if (with_matrix)
@@ -334,7 +347,7 @@ namespace thrombosim
           }
 
         if (with_matrix)
-          add_point_matrix(n, nx, no, R, w, step.dt, cell_matrix);
+          add_point_matrix(n, nx, no, R, w, step.dt, sc, cell_matrix);
       }
   }
 
@@ -346,9 +359,9 @@ namespace thrombosim
     const typename DoFHandler<dim>::active_cell_iterator &cell,
     const FEValues<dim>                                  &fv,
     const Vector                                         &state_ghosted,
-    const bool                                            with_tangent)
+    const bool                                            with_tangent,
+    WallScratch                                          &ws) const
   {
-    WallScratch       &ws = wall_scratch;
     const auto        &fe = cell->get_fe();
     const unsigned int n  = fe.n_dofs_per_cell();
     ws.u_dofs.resize(n);
@@ -370,11 +383,12 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureAssembler<dim>::set_wall_stress(const unsigned int q, physics::PointEvaluation &e) const
+  MixtureAssembler<dim>::set_wall_stress(const unsigned int        q,
+                                         const WallScratch        &ws,
+                                         physics::PointEvaluation &e)
   {
     const Tensor<2, 3> F_inv = invert(e.F);
-    e.S =
-      symmetrize(e.J * (F_inv * Tensor<2, 3>(wall_scratch.result.cauchy[q]) * transpose(F_inv)));
+    e.S = symmetrize(e.J * (F_inv * Tensor<2, 3>(ws.result.cauchy[q]) * transpose(F_inv)));
   }
 
 
@@ -387,14 +401,15 @@ namespace thrombosim
                                           const double        R,
                                           const double        w,
                                           const double        dt,
-                                          FullMatrix<double> &cell_matrix)
+                                          Scratch            &sc,
+                                          FullMatrix<double> &cell_matrix) const
   {
     const physics::PointLayout      &L     = material.layout();
-    const std::vector<unsigned int> &comp  = scratch.comp;
-    const std::vector<double>       &N_val = scratch.N_val;
-    const std::vector<Tensor<1, 3>> &gradN = scratch.gradN;
-    std::vector<double>             &Dj    = scratch.Dj;
-    const physics::PointEvaluation  &e     = scratch.e;
+    const std::vector<unsigned int> &comp  = sc.comp;
+    const std::vector<double>       &N_val = sc.N_val;
+    const std::vector<Tensor<1, 3>> &gradN = sc.gradN;
+    std::vector<double>             &Dj    = sc.Dj;
+    const physics::PointEvaluation  &e     = sc.e;
 
 
     // The linearised first Piola stress for a displacement gradient G is
@@ -513,16 +528,17 @@ namespace thrombosim
                                         const Vector           &state_ghosted,
                                         const bool              with_matrix,
                                         const StepData         &step,
+                                        Scratch                &sc,
                                         FullMatrix<double>     &cell_matrix,
-                                        dealii::Vector<double> &cell_rhs)
+                                        dealii::Vector<double> &cell_rhs) const
   {
     const FaceLoads                          &loads          = step.loads;
-    hp::FEFaceValues<dim>                    &hp_face_values = face_values();
+    hp::FEFaceValues<dim>                    &hp_face_values = sc.face_values;
     const unsigned int                        n              = cell->get_fe().n_dofs_per_cell();
-    const std::vector<unsigned int>          &comp           = scratch.comp;
-    std::vector<double>                      &N_val          = scratch.N_val;
-    std::vector<dealii::Vector<double>>      &fvals          = scratch.face_values;
-    std::vector<std::vector<Tensor<1, dim>>> &fgrads         = scratch.face_gradients;
+    const std::vector<unsigned int>          &comp           = sc.comp;
+    std::vector<double>                      &N_val          = sc.N_val;
+    std::vector<dealii::Vector<double>>      &fvals          = sc.face_vals;
+    std::vector<std::vector<Tensor<1, dim>>> &fgrads         = sc.face_grads;
     for (const auto f : cell->face_indices())
       {
         if (!cell->face(f)->at_boundary())

@@ -545,8 +545,9 @@ namespace thrombosim
     declare(prm,
             "Type",
             "direct",
-            Selection("direct|iterative"),
-            "direct: sparse LU (Trilinos Amesos KLU, any number of ranks); "
+            Selection("direct|mumps|klu|iterative"),
+            "direct (= mumps): MUMPS, the multifrontal sparse LU, distributed over the ranks "
+            "(through Trilinos Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); "
             "iterative: GMRES with an ILU preconditioner.");
     declare(prm, "Tolerance", "1e-10", Double(0, 1), "Iterative: relative residual.");
     declare(prm, "Max iterations", "2000", Integer(1, 1000000), "Iterative: iterations.");

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
@@ -42,8 +43,10 @@ namespace thrombosim
     linear_solver_settings(const Parameters &par)
     {
       LinearSolver::Settings s;
-      s.direct         = par.solver.type == "direct";
-      s.tolerance      = par.solver.tolerance;
+      s.method    = par.solver.type == "iterative" ? LinearSolver::Settings::Method::iterative :
+                    par.solver.type == "klu"       ? LinearSolver::Settings::Method::klu :
+                                                     LinearSolver::Settings::Method::mumps;
+      s.tolerance = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
       return s;
     }
@@ -190,6 +193,7 @@ namespace thrombosim
     DynamicSparsityPattern dsp(disc.relevant);
     DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, bcs.constraints, true);
     SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, mpi, disc.relevant);
+    linear_solver.release(); // its factorisation refers to the old matrix
     jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
 
     std::vector<double> c0;
@@ -500,7 +504,8 @@ namespace thrombosim
     log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
              " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
-             std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s)");
+             std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s) x " +
+             std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
 
     const TimeStepper::Settings ts = run_time_settings(par, curves);
     TimeStepper                 stepper(ts);

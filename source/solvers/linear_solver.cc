@@ -28,16 +28,25 @@ namespace thrombosim
   LinearSolver::~LinearSolver() = default;
 
   void
+  LinearSolver::release()
+  {
+    direct_solver.reset();
+    direct_problem.reset();
+    direct_matrix = nullptr;
+  }
+
+  void
   LinearSolver::solve(const TrilinosWrappers::SparseMatrix &A_in,
                       TrilinosWrappers::MPI::Vector        &x,
                       TrilinosWrappers::MPI::Vector        &b)
   {
     x = 0.;
-    if (s.direct)
+    if (s.method != Settings::Method::iterative)
       {
-        // KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping the solver:
-        // the ordering (symbolic factorisation) depends on the sparsity pattern alone, which
-        // is fixed, so only the numeric factorisation (with pivoting) is redone per solve.
+        // MUMPS or KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping
+        // the solver: the ordering (symbolic factorisation) depends on the sparsity pattern
+        // alone, which is fixed, so only the numeric factorisation (with pivoting) is redone
+        // per solve.
         const Epetra_CrsMatrix &A = A_in.trilinos_matrix();
         if (!direct_solver || direct_matrix != &A)
           {
@@ -46,10 +55,11 @@ namespace thrombosim
               std::make_unique<Epetra_LinearProblem>(const_cast<Epetra_CrsMatrix *>(&A),
                                                      &x.trilinos_vector(),
                                                      &b.trilinos_vector());
-            Amesos factory;
-            direct_solver.reset(factory.Create("Amesos_Klu", *direct_problem));
+            Amesos      factory;
+            const char *name = s.method == Settings::Method::mumps ? "Amesos_Mumps" : "Amesos_Klu";
+            direct_solver.reset(factory.Create(name, *direct_problem));
             AssertThrow(direct_solver != nullptr,
-                        ExcMessage("Trilinos was not configured with Amesos_Klu"));
+                        ExcMessage(std::string("Trilinos was not configured with ") + name));
             const int ierr = direct_solver->SymbolicFactorization();
             AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
             direct_matrix = &A;

@@ -534,6 +534,13 @@ TEST(CommandLine, HelpVersionAndMisusedOptions)
   expect_input_error(run_cli("parameters --bogus", d), {"--bogus", "--markdown"});
   expect_input_error(run_cli("run " + prm + " --set \"Output/Directory=\"", d),
                      {"Output/Directory", "must not be empty"});
+  for (const std::string bad : {"0", "-2", "x", "2000", ""})
+    expect_input_error(run_cli("run " + prm + " --threads " + bad, d), {"--threads", "1 to 1024"});
+  // --threads N sets the assembly's threads; the run's first line says how many.
+  const Result t = run_cli("run " + prm + " --threads 2 -o " + (d / "threads").string(), d);
+  EXPECT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(read_text((d / "stdout.txt").string()).find("1 rank(s) x 2 thread(s)"),
+            std::string::npos);
 }
 
 // Requirement: a parameter file that starts with a UTF-8 byte-order mark reads as without it.

@@ -3,6 +3,8 @@
 // and 4). Homogeneous one-element cases against the closed forms of the kinetics, balances of
 // the solid and fluid volumes, and Newton's convergence with the reactions on.
 
+#include <deal.II/base/multithread_info.h>
+
 #include <thrombosim/materials/microsphere.h>
 
 #include "../test_support.h"
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 using namespace thrombosim;
 using namespace thrombosim::testing;
@@ -327,4 +330,85 @@ end
   EXPECT_GT(n1, 2u);
   EXPECT_GT(n2, 2u);
   EXPECT_EQ(small.failed_steps, 0u);
+}
+
+// Requirement (issue 14, threaded assembly): the cells are assembled by several threads
+// (deal.II's WorkStream, one scratch per thread) and added to the matrix and residual in cell
+// order, so that two threads give the one-thread run bit for bit: every probe, amount and
+// boundary value, and every Newton residual. A distorted 4 x 4 x 2 mesh with fibres reacting
+// and solutes entering (32 cells: several chunks of WorkStream's 8 cells).
+TEST(ThrombusFE, TwoThreadsGiveTheOneThreadAnswer)
+{
+  const std::string text = R"(
+subsection Mesh
+  set Type = box
+  set Box size = 1, 1, 0.5
+  set Box subdivisions = 4, 4, 2
+  set Distortion = 0.15
+end
+subsection Solutes
+  set Names = pl, fb
+  subsection pl
+    set d0 = 2.5e-3
+    set d1 = 0.5e-4
+  end
+  subsection fb
+    set d0 = 5e-4
+  end
+end
+subsection Thrombus
+  set Fibres = true
+  set Plasmin solute = pl
+  set Fibroblast solute = fb
+  set Reactions start = 10
+  subsection Fibrin
+    set Rate constant = 0.2
+    set True density = 20
+  end
+  subsection Collagen
+    set Rate constant = 500
+    set True density = 30
+  end
+end
+subsection Time
+  set End time = 200
+  set Initial step = 50
+  set Maximum step = 50
+  set Growth factor = 1
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 10 1
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 2 y 0; 4 z 0; 3 y 0; 1 x 0.2 ramp
+  set Fluid pressure = 5 0
+  set Concentration = 4 pl 2.5e-3; 4 fb 1e-8
+end
+subsection Output
+  set Probes = a: 0.3 0.4 0.2; b: 0.9 0.1 0.45
+  set Boundary reports = 1
+end
+)";
+  dealii::MultithreadInfo::set_thread_limit(1);
+  const RunSummary one = run_text(text);
+  dealii::MultithreadInfo::set_thread_limit(2);
+  ASSERT_EQ(dealii::MultithreadInfo::n_threads(), 2u);
+  const RunSummary two = run_text(text);
+  dealii::MultithreadInfo::set_thread_limit(1);
+  for (const auto &[a, b, name] : {std::make_tuple(&one.probes, &two.probes, "probes"),
+                                   std::make_tuple(&one.amounts, &two.amounts, "amounts"),
+                                   std::make_tuple(&one.boundaries, &two.boundaries, "boundaries")})
+    {
+      ASSERT_EQ(a->rows.size(), b->rows.size()) << name;
+      for (std::size_t r = 0; r < a->rows.size(); ++r)
+        for (std::size_t c = 0; c < a->rows[r].size(); ++c)
+          EXPECT_EQ(a->rows[r][c], b->rows[r][c]) << name << " row " << r << " column " << c;
+    }
+  ASSERT_EQ(one.newton.size(), two.newton.size());
+  for (std::size_t k = 0; k < one.newton.size(); ++k)
+    {
+      EXPECT_EQ(one.newton[k].residual, two.newton[k].residual) << "step " << k;
+      EXPECT_EQ(one.newton[k].update, two.newton[k].update) << "step " << k;
+    }
+  EXPECT_GT(one.amounts.at(one.amounts.rows.size() - 1, "collagen"), 0.); // reactions acted
 }

@@ -36,6 +36,7 @@
 #include <thrombosim/physics/point_state.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace thrombosim
@@ -151,48 +152,66 @@ namespace thrombosim
       std::vector<unsigned int>   u_dofs;
       std::vector<double>         u_values;
       dealii::Vector<double>      dof_values;
-    } wall_scratch;
+    };
 
     /**
-     * Runs the wall kernel on @p cell (@p fv reinit'ed there) at @p state_ghosted: the result
-     * lands in wall_scratch.result. Every dof of a solid cell is a u dof (FE_Q^dim +
-     * FE_Nothing), so the kernel's dof j is the cell's dof j.
+     * Everything one thread needs to assemble a cell: the FE values on cells and faces, the
+     * point values and gradients of the fields, per-dof shape data and the wall kernel's
+     * arrays. Reused from cell to cell (no allocation per cell); the assembly loop gives each
+     * thread its own copy (deal.II's WorkStream), for_each_point uses main_scratch.
      */
-    void
-    evaluate_wall_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
-                       const dealii::FEValues<dim>                                  &fv,
-                       const Vector                                                 &state_ghosted,
-                       const bool                                                    with_tangent);
-
-    /**
-     * Replaces the point stress of @p e by the wall kernel's Cauchy stress at point @p q of
-     * the last evaluate_wall_cell(): S = J F^-1 sigma F^-T, so that J^-1 F S F^T = sigma.
-     */
-    void
-    set_wall_stress(const unsigned int q, physics::PointEvaluation &e) const;
-
-    /** FE values on cells and faces, built on first use and kept for the run. */
-    std::unique_ptr<dealii::hp::FEValues<dim>>     cached_cell_values;
-    std::unique_ptr<dealii::hp::FEFaceValues<dim>> cached_face_values;
-    /** Point values and gradients of the fields, reused from cell to cell. */
-    std::vector<dealii::Vector<double>>              scratch_values;
-    std::vector<std::vector<dealii::Tensor<1, dim>>> scratch_gradients;
-    /** Per-cell work arrays of assemble_cell and assemble_faces (no allocation per cell). */
     struct Scratch
     {
+      Scratch(const Discretisation<dim> &disc);
+      Scratch(const Scratch &other);
+
+      const Discretisation<dim>                       &disc;
+      dealii::hp::FEValues<dim>                        cell_values;
+      dealii::hp::FEFaceValues<dim>                    face_values;
+      std::vector<dealii::Vector<double>>              vals;  // field values at the points
+      std::vector<std::vector<dealii::Tensor<1, dim>>> grads; // and their gradients
       std::vector<unsigned int>                        comp;  // component of each dof
       std::vector<double>                              N_val; // shape values at a point
       std::vector<dealii::Tensor<1, 3>>                gradN; // 3D-embedded shape gradients
       std::vector<double>                              Dj;    // d out / d dof_j
       physics::PointEvaluation                         e;
-      std::vector<dealii::Vector<double>>              face_values;
-      std::vector<std::vector<dealii::Tensor<1, dim>>> face_gradients;
-    } scratch;
+      std::vector<dealii::Vector<double>>              face_vals;
+      std::vector<std::vector<dealii::Tensor<1, dim>>> face_grads;
+      WallScratch                                      wall;
+    };
+    /** What one cell hands to the global matrix and residual. */
+    struct CellCopy
+    {
+      dealii::FullMatrix<double>                   matrix;
+      dealii::Vector<double>                       rhs;
+      std::vector<dealii::types::global_dof_index> dofs;
+      bool                                         failed = false;
+      std::string                                  failure;
+    };
+    /** The serial loops' work arrays (for_each_point), built on first use. */
+    std::unique_ptr<Scratch> main_scratch;
+    Scratch &
+    serial_scratch();
 
-    dealii::hp::FEValues<dim> &
-    cell_values();
-    dealii::hp::FEFaceValues<dim> &
-    face_values();
+    /**
+     * Runs the wall kernel on @p cell (@p fv reinit'ed there) at @p state_ghosted: the result
+     * lands in @p ws.result. Every dof of a solid cell is a u dof (FE_Q^dim + FE_Nothing), so
+     * the kernel's dof j is the cell's dof j.
+     */
+    void
+    evaluate_wall_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                       const dealii::FEValues<dim>                                  &fv,
+                       const Vector                                                 &state_ghosted,
+                       const bool                                                    with_tangent,
+                       WallScratch                                                  &ws) const;
+
+    /**
+     * Replaces the point stress of @p e by the wall kernel's Cauchy stress at point @p q of
+     * the last evaluate_wall_cell() into @p ws: S = J F^-1 sigma F^-T, so that J^-1 F S F^T =
+     * sigma.
+     */
+    static void
+    set_wall_stress(const unsigned int q, const WallScratch &ws, physics::PointEvaluation &e);
 
     /** One cell's residual and matrix (the matrix only @p with_matrix). */
     void
@@ -200,6 +219,7 @@ namespace thrombosim
                   const Vector                                                 &state_ghosted,
                   const bool                                                    with_matrix,
                   const StepData                                               &step,
+                  Scratch                                                      &sc,
                   dealii::FullMatrix<double>                                   &cell_matrix,
                   dealii::Vector<double>                                       &cell_rhs);
 
@@ -215,7 +235,8 @@ namespace thrombosim
                      const double                R,
                      const double                w,
                      const double                dt,
-                     dealii::FullMatrix<double> &cell_matrix);
+                     Scratch                    &sc,
+                     dealii::FullMatrix<double> &cell_matrix) const;
 
     /** One cell's boundary terms: follower pressure, prescribed fluid and solute fluxes. */
     void
@@ -223,8 +244,9 @@ namespace thrombosim
                    const Vector                                                 &state_ghosted,
                    const bool                                                    with_matrix,
                    const StepData                                               &step,
+                   Scratch                                                      &sc,
                    dealii::FullMatrix<double>                                   &cell_matrix,
-                   dealii::Vector<double>                                       &cell_rhs);
+                   dealii::Vector<double>                                       &cell_rhs) const;
   };
 
   /** Sizes @p vals and @p grads for @p nq points of @p n_comp components (no-op if they fit). */
@@ -255,9 +277,10 @@ namespace thrombosim
                                         const bool      write_trial,
                                         const bool      wall_stress)
   {
-    dealii::hp::FEValues<dim>                        &hp_fe_values = cell_values();
-    std::vector<dealii::Vector<double>>              &vals         = scratch_values;
-    std::vector<std::vector<dealii::Tensor<1, dim>>> &grads        = scratch_gradients;
+    Scratch                                          &sc           = serial_scratch();
+    dealii::hp::FEValues<dim>                        &hp_fe_values = sc.cell_values;
+    std::vector<dealii::Vector<double>>              &vals         = sc.vals;
+    std::vector<std::vector<dealii::Tensor<1, dim>>> &grads        = sc.grads;
     physics::PointEvaluation                          e;
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && select(cell))
@@ -272,7 +295,7 @@ namespace thrombosim
           // The wall kernel's stress only where it is read (the output).
           const bool wall = wall_stress && is_wall(cell);
           if (wall)
-            evaluate_wall_cell(cell, fv, ghosted, false);
+            evaluate_wall_cell(cell, fv, ghosted, false, sc.wall);
           for (unsigned int q = 0; q < nq; ++q)
             {
               evaluate_point(vals[q],
@@ -286,7 +309,7 @@ namespace thrombosim
                              e,
                              disc.is_solid(cell));
               if (wall)
-                set_wall_stress(q, e);
+                set_wall_stress(q, sc.wall, e);
               point(cell, fv, q, vals[q], e, *hist[q]);
             }
           cell_done(cell);

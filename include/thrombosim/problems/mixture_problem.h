@@ -44,6 +44,11 @@ namespace thrombosim
   {
   public:
     MixtureProblem(const Parameters &par, const bool quiet, const std::string &prm_text);
+    /** Releases the direct solver before the matrix it factorised (MUMPS needs it then). */
+    ~MixtureProblem()
+    {
+      linear_solver.release();
+    }
 
     /** The mesh, the spaces, the initial state and the matrix pattern. */
     void

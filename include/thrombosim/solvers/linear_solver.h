@@ -23,7 +23,13 @@ namespace thrombosim
   public:
     struct Settings
     {
-      bool         direct         = true;
+      /** mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0). */
+      enum class Method
+      {
+        mumps,
+        klu,
+        iterative
+      } method                    = Method::mumps;
       double       tolerance      = 0.; // iterative: relative to |rhs|
       unsigned int max_iterations = 0;  // iterative
     };
@@ -37,6 +43,13 @@ namespace thrombosim
     solve(const dealii::TrilinosWrappers::SparseMatrix &A,
           dealii::TrilinosWrappers::MPI::Vector        &x,
           dealii::TrilinosWrappers::MPI::Vector        &b);
+
+    /**
+     * Frees the factorisation while its matrix still exists (Amesos' MUMPS reads the
+     * matrix's communicator when it is destroyed): call before the matrix goes.
+     */
+    void
+    release();
 
   private:
     const Settings s;
