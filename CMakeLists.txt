@@ -128,3 +128,7 @@ add_test(NAME figures
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           sh -c "${CMAKE_SOURCE_DIR}/scripts/figures sensitivity --quick --jobs 2 --out ${CMAKE_BINARY_DIR}/figures-test && ${CMAKE_SOURCE_DIR}/scripts/check-figures ${CMAKE_BINARY_DIR}/figures-test/figures")
 set_tests_properties(figures PROPERTIES TIMEOUT 300 PROCESSORS 2)
+add_test(NAME thrombus_figures
+  COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
+          ${CMAKE_SOURCE_DIR}/tests/scripts/test_thrombus_figures.py ${CMAKE_BINARY_DIR}/thrombus-figures-test)
+set_tests_properties(thrombus_figures PROPERTIES TIMEOUT 300)

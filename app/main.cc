@@ -80,50 +80,89 @@ namespace
         }
     return dealii::numbers::invalid_unsigned_int;
   }
+  /**
+   * This process's rank as the MPI launcher tells it (before MPI starts), 0 without one: the
+   * commands that need no MPI print on rank 0 only.
+   */
+  int
+  launcher_rank()
+  {
+    for (const char *v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+      if (const char *r = std::getenv(v))
+        return std::atoi(r);
+    return 0;
+  }
+
+  /** The commands that need neither MPI nor the library: usage, version, the reference. */
+  int
+  without_mpi(const int argc, char **argv, bool &handled)
+  {
+    handled         = true;
+    const bool root = launcher_rank() == 0;
+    if (argc < 2)
+      {
+        if (root)
+          std::cerr << usage;
+        return 2;
+      }
+    const std::string command = argv[1];
+    if (command == "--help" || command == "-h" || command == "help")
+      {
+        if (root)
+          std::cout << usage;
+        return 0;
+      }
+    if (command == "--version")
+      {
+        if (root)
+          std::cout << "thrombosim " << THROMBOSIM_VERSION << " (deal.II "
+                    << DEAL_II_PACKAGE_VERSION << ")" << std::endl;
+        return 0;
+      }
+    if (command == "parameters")
+      {
+        try
+          {
+            bool md = false;
+            for (int i = 2; i < argc; ++i)
+              if (std::strcmp(argv[i], "--markdown") == 0)
+                md = true;
+              else
+                throw thrombosim::InputError(std::string("parameters: unknown argument '") +
+                                             argv[i] + "' (allowed: --markdown)");
+            if (root)
+              std::cout << thrombosim::parameter_reference(md);
+            return 0;
+          }
+        catch (const thrombosim::InputError &e)
+          {
+            return root ? fail(e.what(), 1) : 1;
+          }
+      }
+    handled = false;
+    return 0;
+  }
 } // namespace
 
 int
 main(int argc, char **argv)
 {
+  // Usage, version and the parameter reference start no MPI (a fraction of the start-up).
+  bool      handled = false;
+  const int code    = without_mpi(argc, argv, handled);
+  if (handled)
+    return code;
+  // A process started without a launcher is an MPI singleton: it needs no daemon (OpenMPI
+  // would fork one, orted, at every start). The user's own setting wins.
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr)
+    setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
   std::string                              threads_error;
   const unsigned int                       threads = requested_threads(argc, argv, threads_error);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-  if (argc < 2)
-    {
-      if (root)
-        std::cerr << usage;
-      return 2;
-    }
+  const bool        root    = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const std::string command = argv[1];
-  if (command == "--help" || command == "-h" || command == "help")
-    {
-      if (root)
-        std::cout << usage;
-      return 0;
-    }
-  if (command == "--version")
-    {
-      if (root)
-        std::cout << "thrombosim " << THROMBOSIM_VERSION << " (deal.II " << DEAL_II_PACKAGE_VERSION
-                  << ")" << std::endl;
-      return 0;
-    }
   try
     {
-      if (command == "parameters")
-        {
-          bool md = false;
-          for (int i = 2; i < argc; ++i)
-            if (std::strcmp(argv[i], "--markdown") == 0)
-              md = true;
-            else
-              throw thrombosim::InputError(std::string("parameters: unknown argument '") + argv[i] +
-                                           "' (allowed: --markdown)");
-          if (root)
-            std::cout << thrombosim::parameter_reference(md);
-          return 0;
-        }
       if (command != "run" && command != "check" && command != "point")
         {
           if (root)
