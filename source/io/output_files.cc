@@ -50,10 +50,18 @@ namespace thrombosim
     : path(path_in)
     , parameter(parameter_in)
   {
-    fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
+    // The head whole under the final name (never an empty or half file there), then lines.
+    try
+      {
+        write_atomically(path, head);
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(parameter + ": cannot write '" + path + "': " + e.what());
+      }
+    fd = ::open(path.c_str(), O_WRONLY | O_APPEND);
     if (fd < 0)
       throw InputError(parameter + ": cannot write '" + path + "': " + std::strerror(errno));
-    append(head);
   }
 
   AppendedFile::~AppendedFile()

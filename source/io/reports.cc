@@ -525,16 +525,39 @@ namespace thrombosim
 
     if (par.output.directory.empty())
       return;
-    // Rank 0 writes; a failure there ends every rank with its message.
+    // Rank 0 writes; a failure there ends every rank with its message. Each table is written
+    // whole (atomically) the first time, then grows by its new rows, so that the cost of a
+    // step's output does not grow with the run and a killed run leaves only whole rows.
     write_collectively(disc.mpi, true, [&]() {
       for (const auto &[t, name] : {std::make_pair(&summary.probes, "probes.csv"),
                                     std::make_pair(&summary.boundaries, "boundaries.csv"),
                                     std::make_pair(&summary.amounts, "amounts.csv")})
-        write_atomically(par.output.directory + "/" + name, table_csv(*t));
+        write_table(name, *t, false);
       for (const auto &[name, t] : summary.direction_tables)
-        write_atomically(par.output.directory + "/" + name, direction_table_csv(t));
+        write_table(name, t, true);
     });
   }
+
+  template <int dim>
+  void
+  Reports<dim>::write_table(const std::string &name, const Table &t, const bool directions)
+  {
+    TableFile &f = table_files[name];
+    if (!f.file || t.rows.size() < f.rows)
+      f.file = std::make_unique<AppendedFile>(par.output.directory + "/" + name,
+                                              directions ? direction_table_csv(t) : table_csv(t),
+                                              "Output/Directory (or -o)");
+    else if (t.rows.size() > f.rows)
+      {
+        // The new rows in the format of table_csv (its first line, the header, dropped).
+        Table tail;
+        tail.rows.assign(t.rows.begin() + f.rows, t.rows.end());
+        const std::string text = table_csv(tail);
+        f.file->append(text.substr(text.find('\n') + 1));
+      }
+    f.rows = t.rows.size();
+  }
+
 
   template class Reports<2>;
   template class Reports<3>;

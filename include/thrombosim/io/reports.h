@@ -7,8 +7,8 @@
  * and the 45 + 45 densities per direction), boundaries.csv (reaction forces and outflows from
  * the unconstrained residual) and amounts.csv (fluid volume, solute amounts, with fibres the
  * mixture and solid volumes and the fibre masses; with solid regions the largest interface
- * tractions; on a vessel mesh the mid-plane axial modulus). Each is written atomically after every
- * step.
+ * tractions; on a vessel mesh the mid-plane axial modulus). Each is written whole and
+ * atomically at its first step, then grows by a whole row per step.
  */
 
 #include <deal.II/base/types.h>
@@ -16,9 +16,13 @@
 
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/io/output_files.h>
 #include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/thrombosim.h>
 
+#include <map>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace thrombosim
@@ -95,5 +99,16 @@ namespace thrombosim
 
     void
     set_up_tables();
+
+    /** Each table's file and the rows it holds (rank 0). */
+    struct TableFile
+    {
+      std::unique_ptr<AppendedFile> file;
+      std::size_t                   rows = 0;
+    };
+    std::map<std::string, TableFile> table_files;
+    /** Writes table @p t to @p name: whole the first time, then its new rows appended. */
+    void
+    write_table(const std::string &name, const Table &t, const bool directions);
   };
 } // namespace thrombosim
