@@ -546,9 +546,10 @@ namespace thrombosim
             "Type",
             "direct",
             Selection("direct|mumps|klu|iterative"),
-            "direct (= mumps): MUMPS, the multifrontal sparse LU, distributed over the ranks "
-            "(through Trilinos Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); "
-            "iterative: GMRES with an ILU preconditioner.");
+            "direct: KLU for systems below 2000 unknowns on one rank, MUMPS otherwise; mumps: "
+            "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
+            "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); iterative: GMRES with "
+            "an ILU preconditioner.");
     declare(prm, "Tolerance", "1e-10", Double(0, 1), "Iterative: relative residual.");
     declare(prm, "Max iterations", "2000", Integer(1, 1000000), "Iterative: iterations.");
     leave(prm);

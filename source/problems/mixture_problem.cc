@@ -43,10 +43,12 @@ namespace thrombosim
     linear_solver_settings(const Parameters &par)
     {
       LinearSolver::Settings s;
-      s.method    = par.solver.type == "iterative" ? LinearSolver::Settings::Method::iterative :
-                    par.solver.type == "klu"       ? LinearSolver::Settings::Method::klu :
-                                                     LinearSolver::Settings::Method::mumps;
-      s.tolerance = par.solver.tolerance;
+      using Method     = LinearSolver::Settings::Method;
+      s.method         = par.solver.type == "iterative" ? Method::iterative :
+                         par.solver.type == "klu"       ? Method::klu :
+                         par.solver.type == "mumps"     ? Method::mumps :
+                                                          Method::direct;
+      s.tolerance      = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
       return s;
     }

@@ -55,8 +55,12 @@ namespace thrombosim
               std::make_unique<Epetra_LinearProblem>(const_cast<Epetra_CrsMatrix *>(&A),
                                                      &x.trilinos_vector(),
                                                      &b.trilinos_vector());
-            Amesos      factory;
-            const char *name = s.method == Settings::Method::mumps ? "Amesos_Mumps" : "Amesos_Klu";
+            Amesos     factory;
+            const bool mumps = s.method == Settings::Method::mumps ||
+                               (s.method == Settings::Method::direct &&
+                                (A.Comm().NumProc() > 1 ||
+                                 A.NumGlobalRows() > static_cast<int>(s.direct_threshold)));
+            const char *name = mumps ? "Amesos_Mumps" : "Amesos_Klu";
             direct_solver.reset(factory.Create(name, *direct_problem));
             AssertThrow(direct_solver != nullptr,
                         ExcMessage(std::string("Trilinos was not configured with ") + name));

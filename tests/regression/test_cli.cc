@@ -24,7 +24,9 @@ namespace
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::temp_directory_path() / ("thrombosim-test-" + name);
+    // Under the build folder (the tests' working directory), not a shared /tmp: two build
+    // folders' suites running at once must not clobber each other's files.
+    const fs::path d = fs::current_path() / "test-scratch" / name;
     fs::remove_all(d);
     fs::create_directories(d);
     return d;

@@ -676,7 +676,7 @@ namespace
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::temp_directory_path() / ("thrombosim-test-point-" + name);
+    const fs::path d = fs::current_path() / "test-scratch" / ("point-" + name);
     fs::remove_all(d);
     fs::create_directories(d);
     return d;

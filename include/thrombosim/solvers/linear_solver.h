@@ -23,15 +23,21 @@ namespace thrombosim
   public:
     struct Settings
     {
-      /** mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0). */
+      /**
+       * mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0); direct: KLU
+       * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise.
+       */
       enum class Method
       {
+        direct,
         mumps,
         klu,
         iterative
-      } method                    = Method::mumps;
-      double       tolerance      = 0.; // iterative: relative to |rhs|
-      unsigned int max_iterations = 0;  // iterative
+      } method = Method::direct;
+      /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
+      unsigned int direct_threshold = 2000;
+      double       tolerance        = 0.; // iterative: relative to |rhs|
+      unsigned int max_iterations   = 0;  // iterative
     };
 
     explicit LinearSolver(const Settings &settings);
