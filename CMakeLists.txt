@@ -31,6 +31,7 @@ add_library(thrombosim_lib
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/collective.cc
+  source/io/fit_parameters.cc
   source/io/material_parameters.cc
   source/io/output_files.cc
   source/io/parameters.cc
@@ -51,12 +52,16 @@ add_library(thrombosim_lib
   source/problems/mixture_problem.cc
   source/problems/mixture_problem_diagnostics.cc
   source/problems/material_point.cc
+  source/problems/fit.cc
   source/problems/vessel_mesh.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(thrombosim_lib)
 # deal.II's Release flags are -O2 and more; keep our own warnings modest.
 target_compile_options(thrombosim_lib PRIVATE -Wall)
+# The optimiser of thrombosim fit (problems/fit.cc only; Debian's libceres-dev).
+find_package(Ceres REQUIRED)
+target_link_libraries(thrombosim_lib Ceres::ceres)
 
 add_executable(thrombosim app/main.cc)
 target_link_libraries(thrombosim thrombosim_lib)
@@ -128,3 +133,5 @@ add_test(NAME figures
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           sh -c "${CMAKE_SOURCE_DIR}/scripts/figures sensitivity --quick --jobs 2 --out ${CMAKE_BINARY_DIR}/figures-test && ${CMAKE_SOURCE_DIR}/scripts/check-figures ${CMAKE_BINARY_DIR}/figures-test/figures")
 set_tests_properties(figures PROPERTIES TIMEOUT 300 PROCESSORS 2)
+# thrombosim fit: closed form, round trip, covariance, bad input (issue 13).
+thrombosim_test(test_fit tests/regression/test_fit.cc)

@@ -4,6 +4,8 @@
  *   thrombosim run FILE.prm [-o DIR] [--set "Section/Name=value" ...]
  *   thrombosim check FILE.prm [--set ...]
  *   thrombosim point FILE.prm [-o DIR] [--set ...]
+ *   thrombosim fit FILE.prm [-o DIR] [--set "Fit/Name=value" ...] [--synthesise [--noise X]
+ *                  [--seed N]] | thrombosim fit --parameters [--markdown]
  *   thrombosim parameters [--markdown]
  *   thrombosim --help | -h | --version
  */
@@ -13,9 +15,12 @@
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
+#include <thrombosim/io/fit_parameters.h>
+#include <thrombosim/problems/fit.h>
 #include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
+#include <cmath>
 #include <cstring>
 #include <iostream>
 
@@ -25,6 +30,9 @@ namespace
                       "  thrombosim run FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim point FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
+                      "  thrombosim fit FILE.prm [-o DIR] [--set \"Fit/Name=value\" ...]\n"
+                      "                 [--synthesise [--noise X] [--seed N]]\n"
+                      "  thrombosim fit --parameters [--markdown]\n"
                       "  thrombosim parameters [--markdown]\n"
                       "  thrombosim --help | -h | --version\n";
 
@@ -50,6 +58,107 @@ namespace
         }
     std::cerr << "thrombosim: error: " << line << std::endl;
     return code;
+  }
+
+  /**
+   * thrombosim fit (problems/fit.h): the fit of FILE.prm's Fit section, or with --synthesise
+   * the samples' Data files written from the true values (Fit/<parameter>/Value).
+   */
+  int
+  fit_command(const int argc, char **argv, const bool root)
+  {
+    std::string              input, output;
+    std::vector<std::string> overrides;
+    bool                     synthesise = false, reference = false, markdown = false;
+    double                   noise = 0.;
+    unsigned int             seed  = 1;
+    for (int i = 2; i < argc; ++i)
+      {
+        const std::string a    = argv[i];
+        const auto        next = [&](const std::string &what) {
+          if (i + 1 >= argc)
+            throw thrombosim::InputError(a + " needs " + what);
+          return std::string(argv[++i]);
+        };
+        if (a == "-o" || a == "--output")
+          output = next("a directory (-o DIR)");
+        else if (a == "--set")
+          overrides.push_back(next("\"Fit/Name=value\""));
+        else if (a == "--synthesise")
+          synthesise = true;
+        else if (a == "--noise" || a == "--seed")
+          {
+            const std::string         v = next("a number");
+            const std::vector<double> x = thrombosim::parse_numbers(v, a);
+            if (x.size() != 1 || !(x[0] >= 0.) ||
+                (a == "--seed" && (x[0] != std::floor(x[0]) || x[0] > 4e9)))
+              throw thrombosim::InputError(a + " '" + v + "': allowed is " +
+                                           (a == "--seed" ? "an integer >= 0" : "a number >= 0"));
+            if (a == "--noise")
+              noise = x[0];
+            else
+              seed = static_cast<unsigned int>(x[0]);
+          }
+        else if (a == "--parameters")
+          reference = true;
+        else if (a == "--markdown")
+          markdown = true;
+        else if (!a.empty() && a[0] == '-')
+          throw thrombosim::InputError("fit: unknown option '" + a + "'");
+        else if (input.empty())
+          input = a;
+        else
+          throw thrombosim::InputError("fit: more than one parameter file given");
+      }
+    if (reference)
+      {
+        if (root)
+          std::cout << thrombosim::fit::reference(markdown);
+        return 0;
+      }
+    if (input.empty())
+      throw thrombosim::InputError("fit: no parameter file given");
+    if (!output.empty())
+      overrides.push_back("Fit/Output directory=" + output);
+    const thrombosim::fit::Settings settings =
+      thrombosim::fit::read_settings(input, false, overrides, synthesise);
+    if (synthesise)
+      {
+        thrombosim::fit::write_curves(settings,
+                                      thrombosim::fit::synthesise(settings, noise, seed));
+        if (root)
+          for (const auto &s : settings.samples)
+            std::cout << "thrombosim fit: wrote " << s.data_file << std::endl;
+        return 0;
+      }
+    const thrombosim::fit::Result r = thrombosim::fit::estimate(settings, !root);
+    if (root)
+      {
+        thrombosim::fit::write_results(settings, r, settings.output_directory);
+        std::cout << "thrombosim fit: " << r.termination << "\n  objective "
+                  << r.initial_objective << " -> " << r.final_objective << " in "
+                  << r.iterations.size() << " iterations, " << r.fe_runs << " FE runs ("
+                  << r.failed_runs << " failed), " << r.wall_seconds << " s wall\n";
+        for (std::size_t j = 0; j < r.estimated.size(); ++j)
+          std::cout << "  " << thrombosim::fit::parameter_names()[r.estimated[j]] << " = "
+                    << r.values[r.estimated[j]] << " +- " << r.sigma[j] << "\n";
+        std::cout << "  results in " << settings.output_directory
+                  << "/ (figure: scripts/fit-figure " << settings.output_directory << ")"
+                  << std::endl;
+        if (!r.converged)
+          std::cout << "thrombosim fit: warning: the optimiser stopped before convergence"
+                    << std::endl;
+      }
+    if (!r.covariance_ok)
+      throw thrombosim::InputError(settings.file + ": " + r.covariance_message);
+    if (!r.at_bound.empty())
+      {
+        std::string m = settings.file + ": ";
+        for (const std::string &b : r.at_bound)
+          m += b + "; ";
+        throw thrombosim::InputError(m.substr(0, m.size() - 2));
+      }
+    return 0;
   }
 } // namespace
 
@@ -93,6 +202,8 @@ main(int argc, char **argv)
             std::cout << thrombosim::parameter_reference(md);
           return 0;
         }
+      if (command == "fit")
+        return fit_command(argc, argv, root);
       if (command != "run" && command != "check" && command != "point")
         {
           if (root)

@@ -35,6 +35,7 @@ namespace thrombosim
     r.rho_T_f                 = t.fibrin.true_density;
     r.rho_T_c                 = t.collagen.true_density;
     r.phi_s0                  = p.material.phi_s0;
+    r.rho_c_initial           = t.collagen_initial_density;
     return r;
   }
 

@@ -411,6 +411,15 @@ namespace thrombosim
                 "rho_T^" + m +
                   " [ug/mm^3], a positive number or inf (no volume effect). Not in the paper "
                   "(protein, 1350).");
+        if (!fibrin)
+          declare(prm,
+                  "Initial density",
+                  "0",
+                  Double(0, inf),
+                  "Collagen present at t = 0 [ug/mm^3], at most the Reference density: one "
+                  "isotropic generation in its natural state in the reference configuration "
+                  "(stress free there, whatever the Prestretch). 0: collagen starts empty "
+                  "(MODEL.md section 3); thrombosim fit sets it for the tested samples.");
         leave(prm);
       }
     leave(prm);

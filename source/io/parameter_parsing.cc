@@ -239,6 +239,15 @@ namespace thrombosim
         if (!(f.rho0 > 0.) || !(f.molar_mass > 0.))
           throw InputError("Thrombus/" + name +
                            ": Reference density and Molar mass must be positive");
+        if (!fibrin)
+          {
+            t.collagen_initial_density = prm.get_double("Initial density");
+            if (t.collagen_initial_density > f.rho0)
+              throw InputError("Thrombus/Collagen/Initial density: " +
+                               std::to_string(t.collagen_initial_density) +
+                               " is above the Reference density " + std::to_string(f.rho0) +
+                               " (the saturation density); allowed: 0 to Reference density");
+          }
         prm.leave_subsection();
       }
     for (const auto &[solute, what] : {std::make_pair(t.plasmin_solute, "Plasmin solute"),

@@ -59,6 +59,11 @@ namespace thrombosim::materials
     double rho_T_c = 1350.;
     /** Initial referential solid volume fraction phi_r0^s (-). */
     double phi_s0 = 0.2;
+    /**
+     * Collagen present at t = 0 (ug/mm^3): one isotropic generation with IV_g = lambda_p^2,
+     * i.e. in its natural state (IVbar = 1) in the reference configuration. 0: none.
+     */
+    double rho_c_initial = 0.;
   };
 
   /** The committed state at t_n of one quadrature point: both histories and phi_r^s. */
@@ -187,14 +192,20 @@ namespace thrombosim::materials
         }
     }
 
-    /** Initial state: isotropic fibrin rho_0^f with IV_g = 1, no collagen, phi_s0. */
+    /** Initial state: isotropic fibrin rho_0^f with IV_g = 1, the initial collagen, phi_s0. */
     void
     initialize(ReactiveFibrePointState &state) const
     {
       state.old.fibrin.initialize_isotropic(prm.fibrin.rho0, 1.);
-      for (auto &list : state.old.collagen.generations)
-        list.clear();
-      state.old.collagen.rho.fill(0.);
+      if (prm.rho_c_initial > 0.)
+        state.old.collagen.initialize_isotropic(prm.rho_c_initial,
+                                                prm.collagen.lambda_p * prm.collagen.lambda_p);
+      else
+        {
+          for (auto &list : state.old.collagen.generations)
+            list.clear();
+          state.old.collagen.rho.fill(0.);
+        }
       state.old.phi_s   = prm.phi_s0;
       state.trial       = ReactiveFibreTrial();
       state.trial.phi_s = prm.phi_s0;
