@@ -248,6 +248,14 @@ namespace thrombosim::fit
       return out;
     }
 
+    std::string
+    str(const double v)
+    {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    }
+
     /** A strict number: the whole cell, finite. */
     bool
     number(const std::string &cell, double &v)
@@ -335,7 +343,7 @@ namespace thrombosim::fit
                            "' is not a finite number");
         if (!c.stretch.empty() && !(s > c.stretch.back()))
           throw InputError(where + ": stretch " + cells[i_stretch] +
-                           " is not above the previous one (" + std::to_string(c.stretch.back()) +
+                           " is not above the previous one (" + str(c.stretch.back()) +
                            "): the stretches of a curve must increase strictly");
         c.stretch.push_back(s);
         c.value.push_back(v);
@@ -482,11 +490,11 @@ namespace thrombosim::fit
         if (!p.estimate)
           continue;
         if (!(p.lower < p.upper))
-          fail(at + "Lower bound " + std::to_string(p.lower) + " is not below Upper bound " +
-               std::to_string(p.upper));
+          fail(at + "Lower bound " + str(p.lower) + " is not below Upper bound " +
+               str(p.upper));
         if (!(p.start > p.lower && p.start < p.upper))
-          fail(at + "Start " + std::to_string(p.start) + " is at or outside its bounds [" +
-               std::to_string(p.lower) + ", " + std::to_string(p.upper) +
+          fail(at + "Start " + str(p.start) + " is at or outside its bounds [" +
+               str(p.lower) + ", " + str(p.upper) +
                "]; allowed: Lower bound < Start < Upper bound");
         // A constituent no sample contains leaves its parameters undetermined.
         const unsigned int constituent = i <= lambda ? 0 : (i <= k2_f ? 1 : 2);

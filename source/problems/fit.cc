@@ -30,10 +30,10 @@ namespace thrombosim::fit
     constexpr double drained_step = 1e12;
 
     std::string
-    number(const double v)
+    number(const double v, const int digits = 17)
     {
       std::ostringstream s;
-      s << std::setprecision(17) << v;
+      s << std::setprecision(digits) << v;
       return s.str();
     }
 
@@ -533,9 +533,9 @@ namespace thrombosim::fit
         const double        v   = result.values[ev.estimated[j]];
         const double        tol = 1e-9 * (p.upper - p.lower);
         if (v - p.lower <= tol || p.upper - v <= tol)
-          result.at_bound.push_back("Fit/" + p.name + ": the estimate " + number(v) +
+          result.at_bound.push_back("Fit/" + p.name + ": the estimate " + number(v, 8) +
                                     " is at its " + (v - p.lower <= tol ? "lower" : "upper") +
-                                    " bound " + number(v - p.lower <= tol ? p.lower : p.upper) +
+                                    " bound " + number(v - p.lower <= tol ? p.lower : p.upper, 8) +
                                     "; its standard error is meaningless: widen the bound or "
                                     "hold the parameter (Estimate = false)");
       }

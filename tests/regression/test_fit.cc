@@ -9,6 +9,7 @@
 
 #include "../test_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -315,4 +316,157 @@ TEST(Fit, RoundTripTable1)
       }
   std::cout << "  covariance vs s^2 H^-1 (brute-force Hessian): " << worst << "\n";
   EXPECT_LT(worst, 0.05);
+}
+
+
+namespace
+{
+  /** A one-sample fibrin case reading @p data, with @p extra lines inside subsection Fit. */
+  std::string
+  fibrin_case(const fs::path &data, const std::string &extra = "")
+  {
+    std::ostringstream s;
+    s << "subsection Fit\n  set Samples = fibrin\n" << extra
+      << "  subsection fibrin\n    set Fractions = 1, 7, 0\n    set Data = " << data.string()
+      << "\n  end\n  subsection k1_c\n    set Estimate = false\n  end\n"
+      << "  subsection k2_c\n    set Estimate = false\n  end\nend\n";
+    return s.str();
+  }
+
+  /** The InputError message of reading @p text ("" if it reads). */
+  std::string
+  input_error(const std::string &text)
+  {
+    try
+      {
+        read_settings(text, true, {});
+      }
+    catch (const InputError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+
+  void
+  expect_contains(const std::string &message, const std::vector<std::string> &parts)
+  {
+    EXPECT_FALSE(message.empty());
+    for (const std::string &p : parts)
+      EXPECT_NE(message.find(p), std::string::npos) << "'" << p << "' not in: " << message;
+  }
+
+  struct Cli
+  {
+    int         status = 0;
+    std::string out, err;
+  };
+
+  Cli
+  cli(const std::string &args, const fs::path &dir)
+  {
+    const std::string cmd = thrombosim::testing::binary() + " " + args + " > " +
+                            (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+    const int rc = std::system(cmd.c_str());
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1,
+            read_text((dir / "stdout.txt").string()),
+            read_text((dir / "stderr.txt").string())};
+  }
+} // namespace
+
+
+// Requirement: bad data get one clear message naming the file and line (a stretch that does
+// not increase, a NaN, too few points, a missing column) or the parameter (a start on its
+// bound, a constituent no sample contains).
+TEST(Fit, BadDataMessages)
+{
+  const fs::path d = scratch("bad");
+  const auto     data = [&](const std::string &name, const std::string &rows) {
+    std::ofstream(d / name) << "# a comment\nstretch,force\n" << rows;
+    return d / name;
+  };
+  expect_contains(input_error(fibrin_case(data("a.csv", "1.05,0.1\n1.10,0.2\n1.08,0.3\n"))),
+                  {"a.csv", "line 5", "increase strictly"});
+  expect_contains(input_error(fibrin_case(data("b.csv", "1.05,0.1\n1.10,nan\n1.15,0.3\n"))),
+                  {"b.csv", "line 4", "not a finite number"});
+  expect_contains(input_error(fibrin_case(data("c.csv", "1.05,0.1\n1.10,0.2\n"))),
+                  {"c.csv", "2 data points", "at least 3"});
+  {
+    std::ofstream(d / "d.csv") << "stretch,load\n1.05,0.1\n1.1,0.2\n1.2,0.3\n";
+    expect_contains(input_error(fibrin_case(d / "d.csv")), {"d.csv", "line 1", "force"});
+  }
+  const fs::path good = data("good.csv", "1.05,0.1\n1.10,0.2\n1.15,0.3\n1.2,0.4\n");
+  EXPECT_EQ(input_error(fibrin_case(good)), "");
+  expect_contains(input_error(fibrin_case(
+                    good, "  subsection mu\n    set Start = 1e-6\n  end\n")),
+                  {"Fit/mu", "bounds"});
+  expect_contains(input_error(fibrin_case(good) + "subsection Fit\n  subsection k1_c\n"
+                                                  "    set Estimate = true\n  end\nend\n"),
+                  {"Fit/k1_c", "collagen"});
+  expect_contains(input_error(fibrin_case(d / "none.csv")), {"none.csv", "cannot open"});
+}
+
+
+// Requirement: the command line fits, writes its results (the fitted .prm fragment is a valid
+// part of a case: thrombosim check reads it), the figure is a real image; an estimate that
+// ends on its bound, and an FE model that cannot run at the start, end with one clear message
+// and a non-zero status, never a crash.
+TEST(Fit, CommandLine)
+{
+  const fs::path            d = scratch("cli");
+  const std::vector<double> l{1.05, 1.10, 1.15, 1.20, 1.25, 1.30};
+  const ClosedForm          exact(1. / 8., 7. / 8., table1);
+  {
+    std::ofstream out(d / "fibrin.csv");
+    out << std::setprecision(17) << "stretch,force\n";
+    for (const double s : l)
+      out << s << "," << exact.force(s, 0.6) << "\n";
+  }
+  std::ofstream(d / "fit.prm") << fibrin_case(d / "fibrin.csv",
+                                              "  set Output directory = " +
+                                                (d / "out").string() + "\n");
+  const Cli ok = cli("fit " + (d / "fit.prm").string(), d);
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(ok.out.find("k1_f = 0.01"), std::string::npos) << ok.out;
+  // fit_parameters.csv through its header: the estimate of k1_f.
+  {
+    std::istringstream in(read_text((d / "out" / "fit_parameters.csv").string()));
+    std::string        header, line;
+    std::getline(in, header);
+    EXPECT_EQ(header.substr(0, 43), "parameter,estimate,standard_error,relative_");
+    bool found = false;
+    while (std::getline(in, line))
+      if (line.rfind("k1_f,", 0) == 0)
+        {
+          found = true;
+          EXPECT_NEAR(std::stod(line.substr(5)), table1[k1_f], 1e-8);
+        }
+    EXPECT_TRUE(found);
+  }
+  // The fragment appended to a case: thrombosim check reads it.
+  std::ofstream(d / "case.prm") << "subsection Mesh\n  set Box subdivisions = 1, 1, 1\nend\n"
+                                << read_text((d / "out" / "fitted.prm").string());
+  EXPECT_EQ(cli("check " + (d / "case.prm").string(), d).status, 0);
+  // The figure: a PNG of some size that is not blank (its bytes vary).
+  const std::string fig = source_dir() + "/scripts/fit-figure " + (d / "out").string();
+  ASSERT_EQ(std::system((fig + " > /dev/null").c_str()), 0);
+  const std::string png = read_text((d / "out" / "fit_curves.png").string());
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n"));
+  EXPECT_GT(png.size(), 20000u);
+
+  // k1_f bounded below its truth: the estimate ends on the bound, named in one message.
+  const Cli bound = cli("fit " + (d / "fit.prm").string() + " --set 'Fit/k1_f/Upper bound=0.008'"
+                          " --set Fit/k1_f/Start=0.006 --set 'Fit/Max iterations=15'",
+                        d);
+  EXPECT_EQ(bound.status, 1);
+  expect_contains(bound.err, {"fit.prm", "Fit/k1_f", "upper bound"});
+  EXPECT_EQ(std::count(bound.err.begin(), bound.err.end(), '\n'), 1) << bound.err;
+
+  // An FE model that cannot run (one Newton iteration per step): a message, status 3.
+  std::ofstream(d / "fail.prm") << fibrin_case(d / "fibrin.csv",
+                                               "  set Overrides = Newton/Max iterations=1\n");
+  const Cli fail = cli("fit " + (d / "fail.prm").string() + " -o " + (d / "fail").string(), d);
+  EXPECT_EQ(fail.status, 3);
+  expect_contains(fail.err, {"sample 'fibrin'", "start values"});
+  EXPECT_EQ(std::count(fail.err.begin(), fail.err.end(), '\n'), 1) << fail.err;
 }
