@@ -124,8 +124,7 @@ namespace
       thrombosim::fit::read_settings(input, false, overrides, synthesise);
     if (synthesise)
       {
-        thrombosim::fit::write_curves(settings,
-                                      thrombosim::fit::synthesise(settings, noise, seed));
+        thrombosim::fit::write_curves(settings, thrombosim::fit::synthesise(settings, noise, seed));
         if (root)
           for (const auto &s : settings.samples)
             std::cout << "thrombosim fit: wrote " << s.data_file << std::endl;
@@ -135,10 +134,10 @@ namespace
     if (root)
       {
         thrombosim::fit::write_results(settings, r, settings.output_directory);
-        std::cout << "thrombosim fit: " << r.termination << "\n  objective "
-                  << r.initial_objective << " -> " << r.final_objective << " in "
-                  << r.iterations.size() << " iterations, " << r.fe_runs << " FE runs ("
-                  << r.failed_runs << " failed), " << r.wall_seconds << " s wall\n";
+        std::cout << "thrombosim fit: " << r.termination << "\n  objective " << r.initial_objective
+                  << " -> " << r.final_objective << " in " << r.iterations.size() << " iterations, "
+                  << r.fe_runs << " FE runs (" << r.failed_runs << " failed), " << r.wall_seconds
+                  << " s wall\n";
         for (std::size_t j = 0; j < r.estimated.size(); ++j)
           std::cout << "  " << thrombosim::fit::parameter_names()[r.estimated[j]] << " = "
                     << r.values[r.estimated[j]] << " +- " << r.sigma[j] << "\n";

@@ -8,6 +8,7 @@ Jacobian costs 2 n_parameters runs per sample. Not a test: it prints figures.
 """
 import csv
 import os
+import re
 import subprocess
 import sys
 import time
@@ -29,7 +30,10 @@ def main():
         its = list(csv.DictReader(f))
     with open(os.path.join(out, "fit_parameters.csv")) as f:
         pars = list(csv.DictReader(f))
-    runs = int(its[-1]["fe_runs"])
+    with open(os.path.join(out, "fit_summary.txt")) as f:
+        summary = f.read()
+    # Every FE run, those of the covariance's Jacobian after the last iteration included.
+    runs = int(re.search(r"^FE runs (\d+)", summary, re.M).group(1))
     print(f"example fit: {len(pars)} parameters, {len(its) - 1} Ceres iterations, "
           f"objective {float(its[0]['objective']):.4g} -> {float(its[-1]['objective']):.4g}")
     print(f"  {runs} FE runs, {total:.1f} s wall ({total / runs:.3f} s per FE run, "

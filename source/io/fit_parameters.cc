@@ -86,12 +86,11 @@ namespace thrombosim::fit
                  const std::string                   &help)
       {
         prm.declare_entry(name, value, pattern, help);
-        entries.push_back(
-          {section,
-           name,
-           value,
-           pattern.description(dealii::Patterns::PatternBase::OutputStyle::Text),
-           help});
+        entries.push_back({section,
+                           name,
+                           value,
+                           pattern.description(dealii::Patterns::PatternBase::OutputStyle::Text),
+                           help});
       }
 
     private:
@@ -161,7 +160,10 @@ namespace thrombosim::fit
         {
           d.enter(name);
           d("Length", "4", Double(0, inf), "Sample length [mm] (2 weeks: 4; 4 weeks: 3).");
-          d("Diameter", "1.2", Double(0, inf), "Sample diameter [mm] (2 weeks: 1.2; 4 weeks: 0.7).");
+          d("Diameter",
+            "1.2",
+            Double(0, inf),
+            "Sample diameter [mm] (2 weeks: 1.2; 4 weeks: 0.7).");
           d("Fractions",
             "1, 7, 2",
             Anything(),
@@ -307,7 +309,7 @@ namespace thrombosim::fit
         const std::string t = trim(line);
         if (t.empty() || t[0] == '#')
           continue;
-        const std::string where = path + ", line " + std::to_string(n);
+        const std::string        where = path + ", line " + std::to_string(n);
         std::vector<std::string> cells;
         {
           std::stringstream s(t);
@@ -316,8 +318,8 @@ namespace thrombosim::fit
         }
         if (!header)
           {
-            header    = true;
-            n_columns = cells.size();
+            header     = true;
+            n_columns  = cells.size();
             bool has_s = false, has_v = false;
             for (unsigned int k = 0; k < cells.size(); ++k)
               {
@@ -327,13 +329,14 @@ namespace thrombosim::fit
                   i_value = k, has_v = true;
               }
             if (!has_s || !has_v)
-              throw InputError(where + ": the header '" + t + "' must name the columns stretch and " +
-                               column + " (Fit/<sample>/Data column)");
+              throw InputError(where + ": the header '" + t +
+                               "' must name the columns stretch and " + column +
+                               " (Fit/<sample>/Data column)");
             continue;
           }
         if (cells.size() != n_columns)
-          throw InputError(where + ": " + std::to_string(cells.size()) + " values, the header has " +
-                           std::to_string(n_columns));
+          throw InputError(where + ": " + std::to_string(cells.size()) +
+                           " values, the header has " + std::to_string(n_columns));
         double s = 0., v = 0.;
         if (!number(cells[i_stretch], s) || !(s > 0.))
           throw InputError(where + ": stretch '" + cells[i_stretch] +
@@ -383,7 +386,8 @@ namespace thrombosim::fit
               throw InputError("--set '" + o + "' must read 'Fit/Name=value'");
             const std::vector<std::string> path = split(o.substr(0, eq), '/');
             if (path.size() < 2 || path[0] != "Fit")
-              throw InputError("--set '" + o + "': thrombosim fit takes Fit/... only (the FE "
+              throw InputError("--set '" + o +
+                               "': thrombosim fit takes Fit/... only (the FE "
                                "runs' parameters go into Fit/Overrides)");
             for (std::size_t i = 0; i + 1 < path.size(); ++i)
               prm.enter_subsection(path[i]);
@@ -407,16 +411,16 @@ namespace thrombosim::fit
                 std::filesystem::absolute(std::filesystem::path(file_or_text)).parent_path();
 
     prm.enter_subsection("Fit");
-    s.clamped           = prm.get("Grips") == "clamped";
-    s.fraction_model    = prm.get("Fraction model") == "fibres" ? Settings::FractionModel::fibres :
-                                                                  Settings::FractionModel::energy;
-    s.stretch_rate      = prm.get_double("Stretch rate");
-    s.radial_cells      = prm.get_integer("Radial cells");
-    s.axial_cells       = prm.get_integer("Axial cells");
-    s.overrides         = split(prm.get("Overrides"), ';');
-    s.dogleg            = prm.get("Minimizer") == "dogleg";
-    s.max_iterations    = prm.get_integer("Max iterations");
-    s.function_tolerance  = prm.get_double("Function tolerance");
+    s.clamped            = prm.get("Grips") == "clamped";
+    s.fraction_model     = prm.get("Fraction model") == "fibres" ? Settings::FractionModel::fibres :
+                                                                   Settings::FractionModel::energy;
+    s.stretch_rate       = prm.get_double("Stretch rate");
+    s.radial_cells       = prm.get_integer("Radial cells");
+    s.axial_cells        = prm.get_integer("Axial cells");
+    s.overrides          = split(prm.get("Overrides"), ';');
+    s.dogleg             = prm.get("Minimizer") == "dogleg";
+    s.max_iterations     = prm.get_integer("Max iterations");
+    s.function_tolerance = prm.get_double("Function tolerance");
     s.parameter_tolerance = prm.get_double("Parameter tolerance");
     s.gradient_tolerance  = prm.get_double("Gradient tolerance");
     s.central             = prm.get("Finite differences") == "central";
@@ -490,12 +494,10 @@ namespace thrombosim::fit
         if (!p.estimate)
           continue;
         if (!(p.lower < p.upper))
-          fail(at + "Lower bound " + str(p.lower) + " is not below Upper bound " +
-               str(p.upper));
+          fail(at + "Lower bound " + str(p.lower) + " is not below Upper bound " + str(p.upper));
         if (!(p.start > p.lower && p.start < p.upper))
-          fail(at + "Start " + str(p.start) + " is at or outside its bounds [" +
-               str(p.lower) + ", " + str(p.upper) +
-               "]; allowed: Lower bound < Start < Upper bound");
+          fail(at + "Start " + str(p.start) + " is at or outside its bounds [" + str(p.lower) +
+               ", " + str(p.upper) + "]; allowed: Lower bound < Start < Upper bound");
         // A constituent no sample contains leaves its parameters undetermined.
         const unsigned int constituent = i <= lambda ? 0 : (i <= k2_f ? 1 : 2);
         bool               seen        = false;

@@ -243,10 +243,10 @@ namespace thrombosim
           {
             t.collagen_initial_density = prm.get_double("Initial density");
             if (t.collagen_initial_density > f.rho0)
-              throw InputError("Thrombus/Collagen/Initial density: " +
-                               std::to_string(t.collagen_initial_density) +
-                               " is above the Reference density " + std::to_string(f.rho0) +
-                               " (the saturation density); allowed: 0 to Reference density");
+              throw InputError(
+                "Thrombus/Collagen/Initial density: " + std::to_string(t.collagen_initial_density) +
+                " is above the Reference density " + std::to_string(f.rho0) +
+                " (the saturation density); allowed: 0 to Reference density");
           }
         prm.leave_subsection();
       }

@@ -12,7 +12,6 @@
 #include <thrombosim/thrombosim.h>
 
 #include <ceres/ceres.h>
-
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -105,12 +104,12 @@ namespace thrombosim::fit
               const Values              &values,
               const std::vector<double> &stretches)
   {
-    const std::array<double, 3> scale  = energy_scales(settings, sample);
-    const double                R      = 0.5 * sample.diameter;
-    const double                H      = 0.5 * sample.length;
-    const std::vector<double>   times  = load_times(settings, stretches);
-    double                      t_end  = 0., max_dt = 0., t_prev = 0.;
-    std::string                 curve  = "0 0";
+    const std::array<double, 3> scale = energy_scales(settings, sample);
+    const double                R     = 0.5 * sample.diameter;
+    const double                H     = 0.5 * sample.length;
+    const std::vector<double>   times = load_times(settings, stretches);
+    double                      t_end = 0., max_dt = 0., t_prev = 0.;
+    std::string                 curve = "0 0";
     for (std::size_t i = 0; i < stretches.size(); ++i)
       if (!at_reference(stretches[i]))
         {
@@ -121,9 +120,9 @@ namespace thrombosim::fit
     std::ostringstream s;
     s << "# thrombosim fit: sample '" << sample.name << "' (problems/fit.h)\n"
       << "subsection Problem\n  set Geometry = axisymmetric\nend\n"
-      << "subsection Mesh\n  set Type = box\n  set Box size = " << number(R) << ", "
-      << number(H) << "\n  set Box subdivisions = " << settings.radial_cells << ", "
-      << settings.axial_cells << "\nend\n"
+      << "subsection Mesh\n  set Type = box\n  set Box size = " << number(R) << ", " << number(H)
+      << "\n  set Box subdivisions = " << settings.radial_cells << ", " << settings.axial_cells
+      << "\nend\n"
       << "subsection Material\n  subsection Ground substance\n    set mu = "
       << number(scale[0] * values[mu]) << "\n    set lambda = " << number(scale[0] * values[lambda])
       << "\n  end\nend\n"
@@ -252,9 +251,9 @@ namespace thrombosim::fit
         const auto it  = cache.find(key);
         if (it != cache.end())
           return it->second;
-        const Sample    &sample = settings.samples[k];
-        const Values     v      = values(x);
-        const auto       t0     = Clock::now();
+        const Sample &sample = settings.samples[k];
+        const Values  v      = values(x);
+        const auto    t0     = Clock::now();
         ++fe_runs;
         try
           {
@@ -306,7 +305,7 @@ namespace thrombosim::fit
       bool
       Evaluate(double const *const *p, double *r, double **jacobians) const override
       {
-        const std::size_t   n = ev.estimated.size();
+        const std::size_t   n      = ev.estimated.size();
         const Sample       &sample = ev.settings.samples[k];
         std::vector<double> x(p[0], p[0] + n);
         try
@@ -387,9 +386,8 @@ namespace thrombosim::fit
             line << "thrombosim fit: iteration " << std::setw(3) << s.iteration << "  objective "
                  << std::scientific << std::setprecision(6) << s.cost << "  |gradient| "
                  << std::setprecision(2) << s.gradient_max_norm
-                 << (s.step_is_successful ? "" : "  (step rejected)") << "  FE runs "
-                 << ev.fe_runs << ", " << std::fixed << std::setprecision(1) << it.wall_seconds
-                 << " s";
+                 << (s.step_is_successful ? "" : "  (step rejected)") << "  FE runs " << ev.fe_runs
+                 << ", " << std::fixed << std::setprecision(1) << it.wall_seconds << " s";
             std::cout << line.str() << std::endl;
           }
         return ceres::SOLVER_CONTINUE;
@@ -431,8 +429,8 @@ namespace thrombosim::fit
     const auto t0 = Clock::now();
     Evaluator  ev(settings, quiet);
     Result     result;
-    result.estimated       = ev.estimated;
-    const std::size_t n    = ev.estimated.size();
+    result.estimated      = ev.estimated;
+    const std::size_t   n = ev.estimated.size();
     std::vector<double> x(n, 1.);
 
     // The start outside Ceres: a bad Fit/Overrides or a start the FE model cannot run
@@ -462,12 +460,12 @@ namespace thrombosim::fit
     ceres::Solver::Options options;
     options.trust_region_strategy_type =
       settings.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-    options.linear_solver_type  = ceres::DENSE_QR;
-    options.max_num_iterations  = settings.max_iterations;
-    options.function_tolerance  = settings.function_tolerance;
-    options.parameter_tolerance = settings.parameter_tolerance;
-    options.gradient_tolerance  = settings.gradient_tolerance;
-    options.logging_type        = ceres::SILENT;
+    options.linear_solver_type           = ceres::DENSE_QR;
+    options.max_num_iterations           = settings.max_iterations;
+    options.function_tolerance           = settings.function_tolerance;
+    options.parameter_tolerance          = settings.parameter_tolerance;
+    options.gradient_tolerance           = settings.gradient_tolerance;
+    options.logging_type                 = ceres::SILENT;
     options.minimizer_progress_to_stdout = false;
     Progress progress(ev, result.iterations, quiet, t0);
     options.callbacks.push_back(&progress);
@@ -495,9 +493,9 @@ namespace thrombosim::fit
     // optimum (the evaluations are cached: Ceres computed it at the last accepted point).
     ceres::Covariance::Options copt;
     copt.algorithm_type = ceres::DENSE_SVD;
-    ceres::Covariance                                     covariance(copt);
+    ceres::Covariance                                      covariance(copt);
     std::vector<std::pair<const double *, const double *>> blocks{{x.data(), x.data()}};
-    std::vector<double>                                   c(n * n, 0.);
+    std::vector<double>                                    c(n * n, 0.);
     result.covariance_ok = covariance.Compute(blocks, &problem) &&
                            covariance.GetCovarianceBlock(x.data(), x.data(), c.data());
     if (ev.error)
@@ -577,8 +575,8 @@ namespace thrombosim::fit
         const FitParameter &fp = settings.parameters[i];
         p << names[i] << "," << csv_number(result.values[i]) << "," << csv_number(result.sigma[j])
           << "," << csv_number(result.sigma[j] / std::abs(result.values[i])) << ","
-          << csv_number(std::sqrt(result.unit_covariance[j][j])) << "," << csv_number(fp.lower) << "," << csv_number(fp.upper) << "," << csv_number(fp.start)
-          << "\n";
+          << csv_number(std::sqrt(result.unit_covariance[j][j])) << "," << csv_number(fp.lower)
+          << "," << csv_number(fp.upper) << "," << csv_number(fp.start) << "\n";
       }
     write_atomically(directory + "/fit_parameters.csv", p.str());
     for (const bool corr : {true, false})
@@ -604,8 +602,7 @@ namespace thrombosim::fit
     for (const Iteration &i : result.iterations)
       it << i.iteration << "," << csv_number(i.objective) << "," << csv_number(i.gradient_max_norm)
          << "," << csv_number(i.step_norm) << "," << csv_number(i.radius) << ","
-         << (i.successful ? 1 : 0) << "," << i.fe_runs << "," << csv_number(i.wall_seconds)
-         << "\n";
+         << (i.successful ? 1 : 0) << "," << i.fe_runs << "," << csv_number(i.wall_seconds) << "\n";
     write_atomically(directory + "/fit_iterations.csv", it.str());
     std::ostringstream cv;
     cv << "# sample name, unit (N: force, MPa: nominal stress), measured, at start, fitted\n"
@@ -648,7 +645,8 @@ namespace thrombosim::fit
     write_atomically(directory + "/fitted.prm", f.str());
 
     std::ostringstream s;
-    s << "thrombosim fit " << settings.file << "\n" << result.termination << "\n"
+    s << "thrombosim fit " << settings.file << "\n"
+      << result.termination << "\n"
       << "objective " << csv_number(result.initial_objective) << " -> "
       << csv_number(result.final_objective) << " in " << result.iterations.size()
       << " iterations; residual variance s^2 = " << csv_number(result.residual_variance) << " ("
@@ -680,8 +678,8 @@ namespace thrombosim::fit
     for (const Sample &s : settings.samples)
       {
         Curve c;
-        c.stretch = s.synthetic_stretches;
-        c.value   = simulate(settings, s, true_values(settings), c.stretch);
+        c.stretch    = s.synthetic_stretches;
+        c.value      = simulate(settings, s, true_values(settings), c.stretch);
         double scale = 0.;
         for (const double v : c.value)
           scale = std::max(scale, std::abs(v));

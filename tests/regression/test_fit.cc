@@ -5,9 +5,9 @@
 #include <thrombosim/io/fit_parameters.h>
 #include <thrombosim/problems/fit.h>
 
-#include <gtest/gtest.h>
-
 #include "../test_support.h"
+
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
@@ -98,7 +98,7 @@ namespace
       double lo = 0.3, hi = 1.;
       for (int it = 0; it < 200 && hi - lo > 1e-16; ++it)
         {
-          const double mid = 0.5 * (lo + hi);
+          const double mid                        = 0.5 * (lo + hi);
           (derivatives(mid, l)[0] > 0. ? hi : lo) = mid;
         }
       return derivatives(0.5 * (lo + hi), l)[1] * M_PI * radius * radius;
@@ -117,8 +117,8 @@ namespace
                   const double       start)
   {
     std::ostringstream s;
-    s << std::setprecision(17) << "  subsection " << name << "\n    set Estimate = "
-      << (estimate ? "true" : "false") << "\n    set Value = " << value
+    s << std::setprecision(17) << "  subsection " << name
+      << "\n    set Estimate = " << (estimate ? "true" : "false") << "\n    set Value = " << value
       << "\n    set Start = " << start << "\n  end\n";
     return s.str();
   }
@@ -167,9 +167,8 @@ namespace
     std::cout << "  " << r.iterations.size() << " iterations, " << r.fe_runs << " FE runs, "
               << r.wall_seconds << " s; " << r.termination << "\n";
     for (std::size_t j = 0; j < r.estimated.size(); ++j)
-      std::cout << "  " << parameter_names()[r.estimated[j]] << " = "
-                << r.values[r.estimated[j]] << " +- " << r.sigma[j] << " (true "
-                << table1[r.estimated[j]] << ")\n";
+      std::cout << "  " << parameter_names()[r.estimated[j]] << " = " << r.values[r.estimated[j]]
+                << " +- " << r.sigma[j] << " (true " << table1[r.estimated[j]] << ")\n";
   }
 } // namespace
 
@@ -180,9 +179,9 @@ namespace
 // off returns a curve equal to it to 1e-6 and the true parameters.
 TEST(Fit, FibrinOnlyEqualsClosedForm)
 {
-  const fs::path                    d = scratch("closed");
-  const std::vector<double>         l{1.03, 1.06, 1.09, 1.12, 1.15, 1.18, 1.21, 1.24, 1.27, 1.30};
-  const ClosedForm                  exact(1. / 8., 7. / 8., table1);
+  const fs::path            d = scratch("closed");
+  const std::vector<double> l{1.03, 1.06, 1.09, 1.12, 1.15, 1.18, 1.21, 1.24, 1.27, 1.30};
+  const ClosedForm          exact(1. / 8., 7. / 8., table1);
   {
     std::ofstream out(d / "fibrin.csv");
     out << std::setprecision(17) << "stretch,force\n";
@@ -203,7 +202,7 @@ TEST(Fit, FibrinOnlyEqualsClosedForm)
   // The FE model at the truth against the closed form. 1e-6: Newton stops at 1e-11 of the
   // residual and the drained step leaves p ~ 1e-13 MPa; the FE space holds the homogeneous
   // (linear) displacement exactly, so only these remain.
-  const std::vector<double> fe = simulate(s, s.samples[0], table1, l);
+  const std::vector<double> fe    = simulate(s, s.samples[0], table1, l);
   double                    scale = 0., err = 0.;
   for (std::size_t i = 0; i < l.size(); ++i)
     {
@@ -347,7 +346,8 @@ namespace
   fibrin_case(const fs::path &data, const std::string &extra = "")
   {
     std::ostringstream s;
-    s << "subsection Fit\n  set Samples = fibrin\n" << extra
+    s << "subsection Fit\n  set Samples = fibrin\n"
+      << extra
       << "  subsection fibrin\n    set Fractions = 1, 7, 0\n    set Data = " << data.string()
       << "\n  end\n  subsection k1_c\n    set Estimate = false\n  end\n"
       << "  subsection k2_c\n    set Estimate = false\n  end\nend\n";
@@ -401,7 +401,7 @@ namespace
 // bound, a constituent no sample contains).
 TEST(Fit, BadDataMessages)
 {
-  const fs::path d = scratch("bad");
+  const fs::path d    = scratch("bad");
   const auto     data = [&](const std::string &name, const std::string &rows) {
     std::ofstream(d / name) << "# a comment\nstretch,force\n" << rows;
     return d / name;
@@ -418,8 +418,7 @@ TEST(Fit, BadDataMessages)
   }
   const fs::path good = data("good.csv", "1.05,0.1\n1.10,0.2\n1.15,0.3\n1.2,0.4\n");
   EXPECT_EQ(input_error(fibrin_case(good)), "");
-  expect_contains(input_error(fibrin_case(
-                    good, "  subsection mu\n    set Start = 1e-6\n  end\n")),
+  expect_contains(input_error(fibrin_case(good, "  subsection mu\n    set Start = 1e-6\n  end\n")),
                   {"Fit/mu", "bounds"});
   expect_contains(input_error(fibrin_case(good) + "subsection Fit\n  subsection k1_c\n"
                                                   "    set Estimate = true\n  end\nend\n"),
@@ -444,8 +443,8 @@ TEST(Fit, CommandLine)
       out << s << "," << exact.force(s, 0.6) << "\n";
   }
   std::ofstream(d / "fit.prm") << fibrin_case(d / "fibrin.csv",
-                                              "  set Output directory = " +
-                                                (d / "out").string() + "\n");
+                                              "  set Output directory = " + (d / "out").string() +
+                                                "\n");
   const Cli ok = cli("fit " + (d / "fit.prm").string(), d);
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_NE(ok.out.find("k1_f = 0.01"), std::string::npos) << ok.out;
@@ -476,7 +475,8 @@ TEST(Fit, CommandLine)
   EXPECT_GT(png.size(), 20000u);
 
   // k1_f bounded below its truth: the estimate ends on the bound, named in one message.
-  const Cli bound = cli("fit " + (d / "fit.prm").string() + " --set 'Fit/k1_f/Upper bound=0.008'"
+  const Cli bound = cli("fit " + (d / "fit.prm").string() +
+                          " --set 'Fit/k1_f/Upper bound=0.008'"
                           " --set Fit/k1_f/Start=0.006 --set 'Fit/Max iterations=15'",
                         d);
   EXPECT_EQ(bound.status, 1);

@@ -26,11 +26,11 @@ namespace thrombosim::fit
   struct Sample
   {
     std::string           name;
-    double                length   = 4.;  // mm
-    double                diameter = 1.2; // mm
+    double                length   = 4.;           // mm
+    double                diameter = 1.2;          // mm
     std::array<double, 3> fractions{{1., 7., 2.}}; // ground substance : fibrin : collagen
-    std::string           data_file;                // CSV: stretch, force (or nominal_stress)
-    bool                  nominal_stress = false;   // the curve is P = F / A0 [MPa]
+    std::string           data_file;               // CSV: stretch, force (or nominal_stress)
+    bool                  nominal_stress = false;  // the curve is P = F / A0 [MPa]
     double                weight         = 1.;
     /** The stretches thrombosim fit --synthesise writes the curve at. */
     std::vector<double> synthetic_stretches;
@@ -74,9 +74,9 @@ namespace thrombosim::fit
   struct Settings
   {
     /** The parameter file (names data files and messages), empty for text input. */
-    std::string                                         file;
-    std::vector<Sample>                                 samples;
-    std::array<FitParameter, n_material_parameters>     parameters;
+    std::string                                     file;
+    std::vector<Sample>                             samples;
+    std::array<FitParameter, n_material_parameters> parameters;
     /** Grips of the FE sample: u_z only (frictionless) or u_r = 0 too (clamped). */
     bool clamped = false;
     /**
@@ -99,8 +99,8 @@ namespace thrombosim::fit
     double       parameter_tolerance = 1e-10;
     double       gradient_tolerance  = 1e-14;
     /** Finite-difference step, relative to the parameter's start value; central or forward. */
-    double      fd_step = 1e-5;
-    bool        central = true;
+    double      fd_step          = 1e-5;
+    bool        central          = true;
     std::string output_directory = "output-fit";
 
     /** Indices of the estimated parameters, in MaterialParameter order. */

@@ -171,9 +171,9 @@ namespace thrombosim
        * Collagen present at t = 0 [ug/mm^3]: one isotropic generation in its natural state
        * in the reference configuration (the tested samples of the fit, problems/fit.h).
        */
-      double      collagen_initial_density = 0.;
-      Fibre       fibrin{0.01, 0., 1.00, 2., 2.0e-4, 1, 340., 1350.};
-      Fibre       collagen{1.031, 6.559, 1.04, 2., 5.0, 1, 285., 1350.};
+      double collagen_initial_density = 0.;
+      Fibre  fibrin{0.01, 0., 1.00, 2., 2.0e-4, 1, 340., 1350.};
+      Fibre  collagen{1.031, 6.559, 1.04, 2., 5.0, 1, 285., 1350.};
     } thrombus;
 
     /**

@@ -39,10 +39,10 @@ namespace thrombosim::fit
 
   /** The parameter text of the FE run of @p sample loaded through @p stretches. */
   std::string
-  sample_case(const Settings                &settings,
-              const Sample                  &sample,
-              const Values                  &values,
-              const std::vector<double>     &stretches);
+  sample_case(const Settings            &settings,
+              const Sample              &sample,
+              const Values              &values,
+              const std::vector<double> &stretches);
 
   /**
    * The FE model's curve of @p sample at @p stretches (force [N] or nominal stress [MPa], as
@@ -67,16 +67,16 @@ namespace thrombosim::fit
   {
     unsigned int  iteration = 0;
     double        objective = 0., gradient_max_norm = 0., step_norm = 0., radius = 0.;
-    bool          successful = false;
-    unsigned long fe_runs    = 0; // so far
+    bool          successful   = false;
+    unsigned long fe_runs      = 0; // so far
     double        wall_seconds = 0.;
   };
 
   struct Result
   {
-    Values                    values{};   // estimates (and the fixed values)
-    std::vector<unsigned int> estimated;  // indices into Values
-    std::vector<double>       sigma;      // standard error per estimated parameter
+    Values                           values{};  // estimates (and the fixed values)
+    std::vector<unsigned int>        estimated; // indices into Values
+    std::vector<double>              sigma;     // standard error per estimated parameter
     std::vector<std::vector<double>> covariance, correlation; // physical units
     /** (J^T J)^-1 in physical units: the covariance per unit residual variance. */
     std::vector<std::vector<double>> unit_covariance;
