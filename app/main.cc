@@ -8,6 +8,8 @@
  *                  [--seed N]] | thrombosim fit --parameters [--markdown]
  *   thrombosim parameters [--markdown]
  *   thrombosim --help | -h | --version
+ * run, check and point also take --threads N: the threads of each MPI rank's assembly
+ * (default: the node's cores shared among its ranks; DEAL_II_NUM_THREADS caps it).
  */
 
 #include <deal.II/base/config.h>
@@ -21,6 +23,7 @@
 #include <thrombosim/thrombosim.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -34,7 +37,9 @@ namespace
                       "                 [--synthesise [--noise X] [--seed N]]\n"
                       "  thrombosim fit --parameters [--markdown]\n"
                       "  thrombosim parameters [--markdown]\n"
-                      "  thrombosim --help | -h | --version\n";
+                      "  thrombosim --help | -h | --version\n"
+                      "run, check and point also take --threads N (threads per MPI rank; default:\n"
+                      "the node's cores shared among its ranks).\n";
 
 #ifndef THROMBOSIM_VERSION
 #  define THROMBOSIM_VERSION "unknown"
@@ -58,6 +63,92 @@ namespace
         }
     std::cerr << "thrombosim: error: " << line << std::endl;
     return code;
+  }
+  /**
+   * The value of --threads in @p argv, before MPI starts (it fixes the threads per rank):
+   * invalid_unsigned_int without the option (deal.II then shares the node's cores among the
+   * ranks); @p error says what is wrong with a malformed one.
+   */
+  unsigned int
+  requested_threads(const int argc, char **argv, std::string &error)
+  {
+    for (int i = 2; i < argc; ++i)
+      if (std::strcmp(argv[i], "--threads") == 0)
+        {
+          const char *v   = i + 1 < argc ? argv[i + 1] : "";
+          char       *end = nullptr;
+          const long  n   = std::strtol(v, &end, 10);
+          if (*v == '\0' || *end != '\0' || n < 1 || n > 1024)
+            {
+              error =
+                std::string("--threads needs a number of threads from 1 to 1024, not '") + v + "'";
+              return 1;
+            }
+          return static_cast<unsigned int>(n);
+        }
+    return dealii::numbers::invalid_unsigned_int;
+  }
+  /**
+   * This process's rank as the MPI launcher tells it (before MPI starts), 0 without one: the
+   * commands that need no MPI print on rank 0 only.
+   */
+  int
+  launcher_rank()
+  {
+    for (const char *v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+      if (const char *r = std::getenv(v))
+        return std::atoi(r);
+    return 0;
+  }
+
+  /** The commands that need neither MPI nor the library: usage, version, the reference. */
+  int
+  without_mpi(const int argc, char **argv, bool &handled)
+  {
+    handled         = true;
+    const bool root = launcher_rank() == 0;
+    if (argc < 2)
+      {
+        if (root)
+          std::cerr << usage;
+        return 2;
+      }
+    const std::string command = argv[1];
+    if (command == "--help" || command == "-h" || command == "help")
+      {
+        if (root)
+          std::cout << usage;
+        return 0;
+      }
+    if (command == "--version")
+      {
+        if (root)
+          std::cout << "thrombosim " << THROMBOSIM_VERSION << " (deal.II "
+                    << DEAL_II_PACKAGE_VERSION << ")" << std::endl;
+        return 0;
+      }
+    if (command == "parameters")
+      {
+        try
+          {
+            bool md = false;
+            for (int i = 2; i < argc; ++i)
+              if (std::strcmp(argv[i], "--markdown") == 0)
+                md = true;
+              else
+                throw thrombosim::InputError(std::string("parameters: unknown argument '") +
+                                             argv[i] + "' (allowed: --markdown)");
+            if (root)
+              std::cout << thrombosim::parameter_reference(md);
+            return 0;
+          }
+        catch (const thrombosim::InputError &e)
+          {
+            return root ? fail(e.what(), 1) : 1;
+          }
+      }
+    handled = false;
+    return 0;
   }
 
   /**
@@ -164,43 +255,22 @@ namespace
 int
 main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-  if (argc < 2)
-    {
-      if (root)
-        std::cerr << usage;
-      return 2;
-    }
+  // Usage, version and the parameter reference start no MPI (a fraction of the start-up).
+  bool      handled = false;
+  const int code    = without_mpi(argc, argv, handled);
+  if (handled)
+    return code;
+  // A process started without a launcher is an MPI singleton: it needs no daemon (OpenMPI
+  // would fork one, orted, at every start). The user's own setting wins.
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr)
+    setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+  std::string                              threads_error;
+  const unsigned int                       threads = requested_threads(argc, argv, threads_error);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads);
+  const bool        root    = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const std::string command = argv[1];
-  if (command == "--help" || command == "-h" || command == "help")
-    {
-      if (root)
-        std::cout << usage;
-      return 0;
-    }
-  if (command == "--version")
-    {
-      if (root)
-        std::cout << "thrombosim " << THROMBOSIM_VERSION << " (deal.II " << DEAL_II_PACKAGE_VERSION
-                  << ")" << std::endl;
-      return 0;
-    }
   try
     {
-      if (command == "parameters")
-        {
-          bool md = false;
-          for (int i = 2; i < argc; ++i)
-            if (std::strcmp(argv[i], "--markdown") == 0)
-              md = true;
-            else
-              throw thrombosim::InputError(std::string("parameters: unknown argument '") + argv[i] +
-                                           "' (allowed: --markdown)");
-          if (root)
-            std::cout << thrombosim::parameter_reference(md);
-          return 0;
-        }
       if (command == "fit")
         return fit_command(argc, argv, root);
       if (command != "run" && command != "check" && command != "point")
@@ -233,6 +303,12 @@ main(int argc, char **argv)
                 throw thrombosim::InputError(
                   "--set 'Output/Directory=': the output directory must not be empty");
               options.overrides.push_back(o);
+            }
+          else if (a == "--threads")
+            {
+              if (!threads_error.empty())
+                throw thrombosim::InputError(threads_error);
+              ++i; // read before MPI started
             }
           else if (!a.empty() && a[0] == '-')
             throw thrombosim::InputError("unknown option '" + a +
