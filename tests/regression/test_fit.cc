@@ -127,7 +127,7 @@ namespace
   const char *stretches = "1.02, 1.04, 1.06, 1.08, 1.10, 1.12, 1.14, 1.16, 1.18, 1.20";
 
   /**
-   * The two samples of the paper (2 and 4 weeks), starts 30-60 % off Table 1 (mu x 0.6, lambda
+   * The two samples of the paper (2 and 4 weeks), starts 30-40 % off Table 1 (mu x 0.6, lambda
    * x 1.4, k1_f x 0.7, k1_c x 1.35, k2_c x 0.6); with @p ground false mu and lambda are held.
    * (From the opposite offsets, x 1.4, 0.65, 1.3, 0.6, 1.45, Levenberg-Marquardt ends in a
    * local minimum with a residual rms of 3.5e-4: doc/fitting.md.)
@@ -226,7 +226,7 @@ TEST(Fit, FibrinOnlyEqualsClosedForm)
 
 
 // Requirement: curves synthesised by the program from Table 1 for the two samples of the
-// paper are fitted from a start 30-60 % off: without noise all five estimates (mu, lambda,
+// paper are fitted from a start 30-40 % off: without noise all five estimates (mu, lambda,
 // k1_f, k1_c, k2_c) are within 1 % of the truth; with 1 % Gaussian noise (seed 1) the
 // parameters these data determine (k1_f, k1_c, k2_c; mu and lambda held: with 1 % noise their
 // standard errors exceed their values, see the first part) each lie within 2 reported
