@@ -11,6 +11,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# scripts/test --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer in a build of its own.
+option(THROMBOSIM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(THROMBOSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE ccache)
 if(CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
@@ -19,6 +26,7 @@ endif()
 # The library: explicit source list (STYLE.md).
 add_library(thrombosim_lib
   source/base/load_curve.cc
+  source/base/interruption.cc
   source/base/text.cc
   source/base/time_stepper.cc
   source/materials/microsphere.cc
@@ -30,6 +38,7 @@ add_library(thrombosim_lib
   source/assembly/wall_cell.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
+  source/io/checkpoint.cc
   source/io/collective.cc
   source/io/material_parameters.cc
   source/io/output_files.cc
@@ -57,6 +66,9 @@ target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(thrombosim_lib)
 # deal.II's Release flags are -O2 and more; keep our own warnings modest.
 target_compile_options(thrombosim_lib PRIVATE -Wall)
+# The checkpoints record the program version (only this file: the others keep their flags).
+set_source_files_properties(source/io/checkpoint.cc PROPERTIES
+  COMPILE_DEFINITIONS THROMBOSIM_VERSION="${PROJECT_VERSION}")
 
 add_executable(thrombosim app/main.cc)
 target_link_libraries(thrombosim thrombosim_lib)
@@ -99,6 +111,15 @@ thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
   tests/unit/test_vessel_mesh.cc)
 # The wall in the FE problem: closed-form tube, locking, Jacobian, Newton (issue 11).
 thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
+
+# Checkpoints and restart: kill -9, signals, damaged and foreign checkpoints, np = 1 and 2
+# (issue 12).
+thrombosim_test(test_restart tests/regression/test_restart.cc)
+# Damaged inputs: zero crashes, zero hangs, one clear line per rejection (issue 12).
+add_test(NAME fuzz_inputs
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_inputs.py $<TARGET_FILE:thrombosim>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-test --jobs 2)
+set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 900 PROCESSORS 2)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

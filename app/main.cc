@@ -2,6 +2,7 @@
  * @file
  * The thrombosim command line:
  *   thrombosim run FILE.prm [-o DIR] [--set "Section/Name=value" ...]
+ *                  [--restart DIR | --resume] [--force]
  *   thrombosim check FILE.prm [--set ...]
  *   thrombosim point FILE.prm [-o DIR] [--set ...]
  *   thrombosim parameters [--markdown]
@@ -23,6 +24,7 @@ namespace
 {
   const char *usage = "usage:\n"
                       "  thrombosim run FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
+                      "                 [--restart DIR | --resume] [--force]\n"
                       "  thrombosim check FILE.prm [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim point FILE.prm [-o DIR] [--set \"Section/Name=value\" ...]\n"
                       "  thrombosim parameters [--markdown]\n"
@@ -109,6 +111,16 @@ main(int argc, char **argv)
                 throw thrombosim::InputError(a + " needs a directory (-o DIR)");
               options.output_directory = argv[++i];
             }
+          else if (a == "--restart")
+            {
+              if (i + 1 >= argc || argv[i + 1][0] == '\0' || argv[i + 1][0] == '-')
+                throw thrombosim::InputError("--restart needs the run's directory (--restart DIR)");
+              options.restart_directory = argv[++i];
+            }
+          else if (a == "--resume")
+            options.restart_if_any = true;
+          else if (a == "--force")
+            options.force_restart = true;
           else if (a == "--set")
             {
               if (i + 1 >= argc)
@@ -149,6 +161,11 @@ main(int argc, char **argv)
             }
           return 0;
         }
+      if ((!options.restart_directory.empty() || options.restart_if_any || options.force_restart) &&
+          command != "run")
+        throw thrombosim::InputError("--restart, --resume and --force belong to 'thrombosim run'");
+      if (!options.restart_directory.empty() && options.restart_if_any)
+        throw thrombosim::InputError("give either --restart DIR or --resume, not both");
       options.check_only             = command == "check";
       const thrombosim::RunSummary s = thrombosim::run(options);
       if (root && command == "check")
@@ -159,6 +176,10 @@ main(int argc, char **argv)
   catch (const thrombosim::InputError &e)
     {
       return root ? fail(e.what(), 1) : 1;
+    }
+  catch (const thrombosim::Interrupted &e)
+    {
+      return root ? fail(e.what(), thrombosim::exit_interrupted) : thrombosim::exit_interrupted;
     }
   catch (const thrombosim::PhysicsError &e)
     {

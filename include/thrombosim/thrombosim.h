@@ -73,6 +73,33 @@ namespace thrombosim
     bool quiet = false;
     /** Only read the input and build the mesh (thrombosim check). */
     bool check_only = false;
+    /**
+     * Non-empty: continue from the newest valid checkpoint in this run directory (its
+     * checkpoints/ folder); the outputs go there too unless output_directory says otherwise.
+     */
+    std::string restart_directory;
+    /**
+     * --resume: restart from restart_directory, or if that is empty from the output
+     * directory, when it holds a checkpoint; start from the beginning otherwise.
+     */
+    bool restart_if_any = false;
+    /** Accept a checkpoint of other parameters or another program version (--force). */
+    bool force_restart = false;
+  };
+
+  /**
+   * Exit statuses of the command line (doc/running.md): 0 done, 1 bad input, 2 bad usage,
+   * 3 the run cannot go on (checkpoint and outputs written), 4 internal error, 5 stopped by a
+   * signal after writing a checkpoint (restart with --resume).
+   */
+  enum ExitStatus : int
+  {
+    exit_done        = 0,
+    exit_input       = 1,
+    exit_usage       = 2,
+    exit_physics     = 3,
+    exit_internal    = 4,
+    exit_interrupted = 5
   };
 
   /** @p table as CSV text (15 significant digits) after the lines of @p preamble. */

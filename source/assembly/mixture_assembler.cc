@@ -8,6 +8,7 @@
 
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
 
 #include <string>
 
@@ -203,8 +204,12 @@ namespace thrombosim
           }
         catch (const PhysicsError &ex)
           {
+            // Where: the cell centre (axisymmetric: r, z), so that a user finds the place.
             failed  = true;
-            failure = ex.what();
+            failure = std::string(ex.what()) + " in the cell centred at (";
+            for (unsigned int d = 0; d < dim; ++d)
+              failure += (d ? ", " : "") + scientific(cell->center()[d]);
+            failure += ") mm";
             break;
           }
         if (apply_constraints)

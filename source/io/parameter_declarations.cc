@@ -650,6 +650,35 @@ namespace thrombosim
   }
 
 
+  /** Checkpoint: when the run's state is saved for a restart (doc/running.md). */
+  static void
+  declare_checkpoint(ParameterHandler &prm)
+  {
+    enter(prm, "Checkpoint");
+    declare(prm,
+            "Every steps",
+            "0",
+            Integer(0, 100000000),
+            "Write a checkpoint (Output/Directory/checkpoints) after every n-th step; 0: not "
+            "by step count.");
+    declare(prm,
+            "Every seconds",
+            "900",
+            Double(0., 1e9),
+            "Write a checkpoint after the first step that ends this much wall time [s] after "
+            "the last one; 0: not by wall time. A signal (SIGINT, SIGTERM, SIGUSR1) and a "
+            "run that cannot go on always write one.");
+    declare(prm, "At must points", "false", Bool(), "Write a checkpoint at every must-point.");
+    declare(prm,
+            "Keep",
+            "2",
+            Integer(2, 1000),
+            "How many of the newest checkpoints are kept (2 or more: a damaged newest one "
+            "leaves an older one to restart from).");
+    leave(prm);
+  }
+
+
   void
   declare_parameters(ParameterHandler &prm, const std::vector<std::string> &solute_names)
   {
@@ -669,5 +698,6 @@ namespace thrombosim
     declare_load_curves(prm);
     declare_boundary_conditions(prm);
     declare_output(prm);
+    declare_checkpoint(prm);
   }
 } // namespace thrombosim

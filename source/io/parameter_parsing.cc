@@ -422,6 +422,19 @@ namespace thrombosim
   }
 
 
+  /** Checkpoint. */
+  static void
+  parse_checkpoint(ParameterHandler &prm, Parameters &p)
+  {
+    prm.enter_subsection("Checkpoint");
+    p.checkpoint.every_steps   = prm.get_integer("Every steps");
+    p.checkpoint.every_seconds = prm.get_double("Every seconds");
+    p.checkpoint.must_points   = prm.get_bool("At must points");
+    p.checkpoint.keep          = prm.get_integer("Keep");
+    prm.leave_subsection();
+  }
+
+
   /** Cross-checks that no single pattern can express. */
   static void
   check_across_sections(const Parameters &p)
@@ -465,6 +478,7 @@ namespace thrombosim
     parse_load_curves(prm, p);
     parse_boundary_conditions(prm, p);
     parse_output(prm, p);
+    parse_checkpoint(prm, p);
     check_across_sections(p);
     return p;
   }

@@ -150,6 +150,9 @@ namespace thrombosim
       std::error_code ec;
       if (std::filesystem::is_directory(file, ec))
         throw InputError("'" + file + "' is a directory, not a parameter file");
+      // A FIFO or a device would block or never end: only a regular file is read.
+      if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
+        throw InputError("'" + file + "' is not a regular file, not a parameter file");
       std::ifstream in(file, std::ios::binary);
       if (!in)
         throw InputError("cannot open parameter file '" + file + "'");

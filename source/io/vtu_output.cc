@@ -10,6 +10,7 @@
 #include <deal.II/hp/fe_values.h>
 #include <deal.II/numerics/data_component_interpretation.h>
 
+#include <thrombosim/base/interruption.h>
 #include <thrombosim/io/collective.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
@@ -251,6 +252,7 @@ namespace thrombosim
                          ".vtu",
                        s.str());
     });
+    fault_site("vtu"); // tests: killed between the pieces and the records
     write_collectively(disc.mpi, true, [&]() {
       std::vector<std::string> pieces;
       for (unsigned int r = 0; r < nranks; ++r)

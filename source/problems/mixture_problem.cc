@@ -17,6 +17,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/material_parameters.h>
@@ -26,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <random>
 #include <set>
@@ -229,6 +231,20 @@ namespace thrombosim
     summary.n_dofs  = disc.dof_handler.n_dofs();
     summary.n_cells = tria.n_global_active_cells();
     reports = std::make_unique<Reports<dim>>(disc, assembler, material, par, mixture_ids, summary);
+    checkpoints = std::make_unique<Checkpoints<dim>>(disc, assembler, par, prm_text);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_restart(const std::string &directory,
+                                   const bool         if_any,
+                                   const bool         force)
+  {
+    restart_directory = directory;
+    restart_if_any    = if_any;
+    force_restart     = force;
   }
 
 
@@ -399,7 +415,15 @@ namespace thrombosim
   void
   MixtureProblem<dim>::solve(Vector &rhs, Vector &update)
   {
-    linear_solver.solve(jacobian, update, rhs);
+    try
+      {
+        linear_solver.solve(jacobian, update, rhs);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        // A singular or failed factorisation: the step is cut like any other failure.
+        throw PhysicsError("the linear solver failed: " + exception_summary(e.what()));
+      }
     bcs.constraints.distribute(update);
   }
 
@@ -465,6 +489,7 @@ namespace thrombosim
     Timer      timer;
     const bool root = Utilities::MPI::this_mpi_process(mpi) == 0;
     tty             = root && !quiet && par.output.progress && isatty(STDOUT_FILENO);
+    install_signal_handlers();
     // A run that ends by an exception leaves the terminal's progress line finished first.
     struct ProgressGuard
     {
@@ -474,6 +499,7 @@ namespace thrombosim
         problem->end_progress();
       }
     } guard{this};
+    const bool restart = !restart_directory.empty();
     if (!par.output.directory.empty())
       {
         // Rank 0 makes the folder; every rank learns whether it could, so that a failure
@@ -484,7 +510,15 @@ namespace thrombosim
             {
               make_directory(par.output.directory);
               write_atomically(par.output.directory + "/parameters.prm", prm_text);
-              log.open(par.output.directory + "/log.txt");
+              // A restart continues the log; a new run starts it, and the checkpoints of an
+              // earlier run in the folder would only mislead a later --resume.
+              if (!restart)
+                {
+                  std::error_code ec;
+                  std::filesystem::remove_all(par.output.directory + "/checkpoints", ec);
+                }
+              log.open(par.output.directory + "/log.txt",
+                       restart ? std::ios::app : std::ios::trunc);
               if (!log)
                 throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
                                  "/log.txt'");
@@ -521,12 +555,78 @@ namespace thrombosim
           ++next_stage;
         }
     };
-    start_stages();
-    reports->record(solution, solution_ghosted, step_data);
-    writer.write(0, solution_ghosted, step_data);
+    unsigned int step = 0, cuts = 0;
+    unsigned int vtu_step = 0; // the step of the last VTU output
+
+    // Checkpoints: the state after a converged step (doc/running.md).
+    double     last_checkpoint = 0.;
+    const auto checkpoint      = [&](const std::string &why) {
+      last_checkpoint = timer.wall_time();
+      if (par.output.directory.empty())
+        return;
+      RunState rs;
+      rs.step        = step;
+      rs.cuts        = cuts;
+      rs.next_stage  = next_stage;
+      rs.stage_start = stage_start;
+      rs.stepper     = stepper.state();
+      rs.newton      = newton.scales();
+      rs.summary     = summary;
+      rs.pvd_records = writer.records();
+      checkpoints->write(par.output.directory, rs, solution);
+      if (log.is_open())
+        log << "checkpoint after step " << step << " at t = " << step_data.time << " (" << why
+            << ")\n";
+    };
+    const auto write_vtu = [&]() {
+      writer.write(step, solution_ghosted, step_data);
+      vtu_step = step;
+    };
+
+    bool restarted = false;
+    if (restart)
+      {
+        RunState                 rs;
+        std::vector<std::string> messages;
+        restarted = checkpoints->read(restart_directory, force_restart, rs, solution, messages);
+        for (const std::string &m : messages)
+          log_line(m);
+        if (!restarted && !restart_if_any)
+          throw InputError("--restart: " + restart_directory +
+                           " holds no checkpoint (no checkpoints/step-* folder)");
+        if (restarted)
+          {
+            step        = rs.step;
+            cuts        = rs.cuts;
+            next_stage  = rs.next_stage;
+            stage_start = rs.stage_start;
+            stepper.restore(rs.stepper);
+            newton.restore(rs.newton);
+            summary.steps                   = rs.summary.steps;
+            summary.failed_steps            = rs.summary.failed_steps;
+            summary.newton_iterations       = rs.summary.newton_iterations;
+            summary.probes                  = rs.summary.probes;
+            summary.boundaries              = rs.summary.boundaries;
+            summary.amounts                 = rs.summary.amounts;
+            summary.newton                  = rs.summary.newton;
+            summary.direction_tables        = rs.summary.direction_tables;
+            summary.max_generations         = rs.summary.max_generations;
+            summary.history_bytes_per_point = rs.summary.history_bytes_per_point;
+            writer.restore_records(rs.pvd_records);
+            vtu_step         = step;
+            solution_ghosted = solution;
+            set_time(stepper.time());
+          }
+      }
+    if (!restarted)
+      {
+        start_stages();
+        reports->record(solution, solution_ghosted, step_data);
+        write_vtu();
+      }
 
     check_step_count(ts);
-    unsigned int step = 0, cuts = 0;
+    const unsigned int first_step = step;
     while (!stepper.finished())
       {
         start_stages();
@@ -539,27 +639,30 @@ namespace thrombosim
         hist.time = time;
         if (log.is_open())
           log << "step " << step + 1 << ": t = " << time << " dt = " << dt << '\n';
+        bool converged = false;
         try
           {
             solution_ghosted = solution;
             bcs.compute_dirichlet_targets(time);
             const unsigned int its =
               newton.solve(*this, solution, hist, log.is_open() ? &log : nullptr);
+            fault_site("step");
             stepper.accept(its);
             set_time(stepper.time());
             ++step;
-            cuts = 0;
+            cuts      = 0;
+            converged = true;
             summary.newton_iterations += its;
             summary.newton.push_back(hist);
             // before the commit: the reactions need the old state
             reports->record(solution, solution_ghosted, step_data);
             commit_history();
             if (step % par.output.vtu_every == 0 || stepper.at_must_point() || stepper.finished())
-              writer.write(step, solution_ghosted, step_data);
+              write_vtu();
             const double elapsed = timer.wall_time();
             const double steps_left =
               stepper.finished() ? 0. : remaining_steps(ts, stepper.next_step());
-            const double       eta = steps_left * elapsed / step;
+            const double       eta = steps_left * elapsed / std::max(1u, step - first_step);
             std::ostringstream s;
             s << "step " << std::setw(5) << step << "  t = " << scientific(step_data.time)
               << " s  dt = " << scientific(dt) << " s  Newton " << its << "  elapsed " << std::fixed
@@ -575,6 +678,8 @@ namespace thrombosim
           }
         catch (const PhysicsError &e)
           {
+            if (converged)
+              throw; // an output of a converged step failed (a probe): not a step to cut
             ++summary.failed_steps;
             ++cuts;
             solution         = saved;
@@ -590,10 +695,53 @@ namespace thrombosim
                 std::to_string(par.newton.max_iterations) +
                 ") or an inadmissible target (a prescribed state the material cannot take)");
             if (!stepper.reject())
-              throw PhysicsError("cannot continue at t = " + scientific(t_old) + ": " + e.what() +
-                                 " even with the minimum step " + scientific(par.time.min_step) +
-                                 " s");
+              {
+                // The last converged state stays: its checkpoint, and its VTU if not written.
+                checkpoint("the run cannot go on");
+                if (vtu_step != step && par.output.vtu)
+                  write_vtu();
+                throw PhysicsError(
+                  "cannot continue at t = " + scientific(t_old) + ": " + e.what() +
+                  " even with the minimum step " + scientific(par.time.min_step) +
+                  " s; the outputs and the checkpoint hold the last converged state (step " +
+                  std::to_string(step) + ", t = " + scientific(t_old) + " s)");
+              }
           }
+        // Every rank takes the same decision: a signal may reach one rank only, the wall
+        // clock is rank 0's.
+        const bool by_steps =
+          converged && par.checkpoint.every_steps > 0 && step % par.checkpoint.every_steps == 0;
+        const bool by_must = converged && par.checkpoint.must_points && stepper.at_must_point();
+        const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()),
+                                       root && par.checkpoint.every_seconds > 0. &&
+                                           timer.wall_time() - last_checkpoint >=
+                                             par.checkpoint.every_seconds ?
+                                         1u :
+                                         0u};
+        unsigned int       all[2];
+        Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
+                            mpi,
+                            ArrayView<unsigned int>(all, 2));
+        if (all[0] != 0)
+          {
+            checkpoint("signal " + std::to_string(all[0]));
+            if (vtu_step != step && par.output.vtu)
+              write_vtu();
+            end_progress();
+            const std::string where = par.output.directory.empty() ?
+                                        std::string("no output directory: no checkpoint") :
+                                        "checkpoint in " + par.output.directory + "/checkpoints";
+            log_line("stopped by signal " + std::to_string(all[0]) + " after step " +
+                     std::to_string(step) + " at t = " + scientific(step_data.time) + " s (" +
+                     where + ")");
+            throw Interrupted("stopped by signal " + std::to_string(all[0]) + " after step " +
+                              std::to_string(step) + " at t = " + scientific(step_data.time) +
+                              " s (" + where + "); continue with the same command and --resume");
+          }
+        if (!stepper.finished() && (by_steps || by_must || (converged && all[1] != 0)))
+          checkpoint(by_steps ? "Checkpoint/Every steps" :
+                     by_must  ? "Checkpoint/At must points" :
+                                "Checkpoint/Every seconds");
       }
     summary.steps        = step;
     summary.wall_seconds = timer.wall_time();
@@ -623,6 +771,24 @@ namespace thrombosim
     }
   } // namespace
 
+  namespace
+  {
+    template <int dim>
+    RunSummary
+    run_problem(const Parameters &par, const RunOptions &options, const std::string &text)
+    {
+      MixtureProblem<dim> problem(par, options.quiet, text);
+      problem.setup();
+      if (options.check_only)
+        return problem.setup_summary();
+      if (!options.restart_directory.empty())
+        problem.set_restart(options.restart_directory,
+                            options.restart_if_any,
+                            options.force_restart);
+      return problem.run();
+    }
+  } // namespace
+
   RunSummary
   run(const RunOptions &options)
   {
@@ -630,20 +796,27 @@ namespace thrombosim
     Parameters       par = read_parameters(prm, options.input, options.is_text, options.overrides);
     if (!options.output_directory.empty())
       par.output.directory = options.output_directory;
+    else if (!options.restart_directory.empty())
+      par.output.directory = options.restart_directory; // a restart continues its folder
     const std::string text = used_parameters(prm);
-    if (par.axisymmetric)
+    // The checks against the mesh (boundary ids, regions, sizes) name the parameter; the
+    // file they come from is named here.
+    const std::string where = options.is_text ? std::string("parameter text") : options.input;
+    // --resume: the run's own folder, if it holds a checkpoint.
+    RunOptions o = options;
+    if (o.restart_if_any && o.restart_directory.empty())
+      o.restart_directory = par.output.directory;
+    try
       {
-        MixtureProblem<2> problem(par, options.quiet, text);
-        problem.setup();
-        if (options.check_only)
-          return problem.setup_summary();
-        return problem.run();
+        return par.axisymmetric ? run_problem<2>(par, o, text) : run_problem<3>(par, o, text);
       }
-    MixtureProblem<3> problem(par, options.quiet, text);
-    problem.setup();
-    if (options.check_only)
-      return problem.setup_summary();
-    return problem.run();
+    catch (const InputError &e)
+      {
+        const std::string what = e.what();
+        if (what.rfind(where, 0) == 0 || what.rfind("--restart", 0) == 0)
+          throw;
+        throw InputError(where + ": " + what);
+      }
   }
 
   double

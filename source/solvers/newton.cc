@@ -46,11 +46,18 @@ namespace thrombosim
       return std::sqrt(m);
     };
 
+    unsigned int worst = 0; // the field with the largest relative residual
     for (unsigned int it = 0; it <= np.max_iterations; ++it)
       {
         system.set_constraints(it > 0);
         system.assemble(true, solution, rhs);
         system.field_norms(rhs, true, res);
+        // A NaN or Inf never converges and would poison the run's scales: fail at once.
+        for (unsigned int f = 0; f < n_fields; ++f)
+          if (!std::isfinite(res[f]))
+            throw PhysicsError("the residual of field '" + names[f] +
+                               "' is not finite (NaN or Inf) in Newton iteration " +
+                               std::to_string(it));
         for (unsigned int f = 0; f < n_fields; ++f)
           if (it <= 1)
             {
@@ -77,6 +84,10 @@ namespace thrombosim
             rr[f] = res[f] / std::max(ref[f], 1e-300);
             uu[f] = it == 0 ? 1. : last_upd[f] / std::max(scale[f], 1e-300);
           }
+        worst = 0;
+        for (unsigned int f = 1; f < n_fields; ++f)
+          if (rr[f] > rr[worst])
+            worst = f;
         hist.residual.push_back(rr);
         hist.update.push_back(uu);
         {
@@ -141,6 +152,7 @@ namespace thrombosim
           last_upd[f] *= alpha;
       }
     throw PhysicsError("Newton did not converge in " + std::to_string(np.max_iterations) +
-                       " iterations");
+                       " iterations (largest relative residual: field '" + names[worst] + "', " +
+                       scientific(hist.residual.back()[worst], 2) + ")");
   }
 } // namespace thrombosim

@@ -133,6 +133,14 @@ namespace thrombosim
       return *history.get_data(cell)[q];
     }
 
+    /** The same, to restore it from a checkpoint (io/checkpoint.h). */
+    physics::PointHistory &
+    point_history(const typename dealii::Triangulation<dim>::cell_iterator &cell,
+                  const unsigned int                                        q)
+    {
+      return *history.get_data(cell)[q];
+    }
+
   private:
     const Discretisation<dim>      &disc;
     const physics::MixtureMaterial &material;

@@ -29,4 +29,16 @@ namespace thrombosim
       : std::runtime_error(what)
     {}
   };
+
+  /**
+   * Not a failure: the run stopped at a signal (SIGINT, SIGTERM, SIGUSR1) after writing a
+   * checkpoint and its outputs; the command line exits with its own status.
+   */
+  class Interrupted : public std::runtime_error
+  {
+  public:
+    explicit Interrupted(const std::string &what)
+      : std::runtime_error(what)
+    {}
+  };
 } // namespace thrombosim

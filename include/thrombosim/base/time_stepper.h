@@ -72,6 +72,29 @@ namespace thrombosim
       return landed_on_must_point;
     }
 
+    /** What changes as the stepper goes (a checkpoint stores it). */
+    struct State
+    {
+      double t                    = 0.;
+      double dt                   = 0.;
+      bool   landed_on_must_point = false;
+    };
+
+    State
+    state() const
+    {
+      return {t, dt, landed_on_must_point};
+    }
+
+    /** Continues from @p state, as written by state() under the same settings. */
+    void
+    restore(const State &state)
+    {
+      t                    = state.t;
+      dt                   = state.dt;
+      landed_on_must_point = state.landed_on_must_point;
+    }
+
   private:
     Settings            s;
     double              t;

@@ -269,6 +269,15 @@ namespace thrombosim
       bool                      progress = true;
     } output;
 
+    /** Checkpoints of the run's state for a restart (io/checkpoint.h, doc/running.md). */
+    struct Checkpoint
+    {
+      unsigned int every_steps   = 0;    // 0: not by step count
+      double       every_seconds = 900.; // wall time; 0: not by wall time
+      bool         must_points   = false;
+      unsigned int keep          = 2;
+    } checkpoint;
+
     unsigned int
     dim() const
     {

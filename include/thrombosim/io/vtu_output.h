@@ -38,6 +38,19 @@ namespace thrombosim
           const dealii::TrilinosWrappers::MPI::Vector &ghosted,
           const StepData                              &step_data);
 
+    /** The (time, .pvtu) records of solution.pvd so far (a checkpoint stores them). */
+    const std::vector<std::pair<double, std::string>> &
+    records() const
+    {
+      return pvd_records;
+    }
+
+    void
+    restore_records(const std::vector<std::pair<double, std::string>> &records)
+    {
+      pvd_records = records;
+    }
+
   private:
     const Discretisation<dim>                  &disc;
     MixtureAssembler<dim>                      &assembler;

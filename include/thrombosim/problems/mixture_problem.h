@@ -24,6 +24,7 @@
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/load_curve.h>
 #include <thrombosim/base/time_stepper.h>
+#include <thrombosim/io/checkpoint.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
 #include <thrombosim/io/vtu_output.h>
@@ -49,7 +50,18 @@ namespace thrombosim
     void
     setup();
 
-    /** The time loop; writes the outputs as it goes. */
+    /**
+     * run() continues from the newest valid checkpoint of @p directory (a run's output
+     * folder); with @p if_any it starts from the beginning when there is none; @p force
+     * accepts a checkpoint of other parameters or another program version.
+     */
+    void
+    set_restart(const std::string &directory, const bool if_any, const bool force);
+
+    /**
+     * The time loop; writes the outputs as it goes, and checkpoints (Checkpoint section, at
+     * a signal, when the run cannot go on). Throws Interrupted after a signal's checkpoint.
+     */
     RunSummary
     run();
 
@@ -108,6 +120,10 @@ namespace thrombosim
 
     dealii::TrilinosWrappers::SparseMatrix jacobian;
     Vector                                 solution, solution_ghosted;
+
+    std::unique_ptr<Checkpoints<dim>> checkpoints;
+    std::string                       restart_directory;
+    bool                              restart_if_any = false, force_restart = false;
 
     /** The step being solved: time, dt, the reaction part of the step, loads. */
     StepData      step_data;

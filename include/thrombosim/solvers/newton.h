@@ -77,6 +77,25 @@ namespace thrombosim
           NewtonHistory           &history,
           std::ostream            *log);
 
+    /** The run's scales the tolerances refer to (a checkpoint stores them). */
+    struct Scales
+    {
+      std::vector<double> solution_scale, residual_run;
+    };
+
+    Scales
+    scales() const
+    {
+      return {solution_scale, residual_run};
+    }
+
+    void
+    restore(const Scales &scales)
+    {
+      solution_scale = scales.solution_scale;
+      residual_run   = scales.residual_run;
+    }
+
   private:
     const Settings      s;
     const unsigned int  n_fields;
