@@ -118,7 +118,7 @@ thrombosim_test(test_restart tests/regression/test_restart.cc)
 # Damaged inputs: zero crashes, zero hangs, one clear line per rejection (issue 12).
 add_test(NAME fuzz_inputs
   COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_inputs.py $<TARGET_FILE:thrombosim>
-          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-test --jobs 2)
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-test --jobs 4)
 set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 900 PROCESSORS 2)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).

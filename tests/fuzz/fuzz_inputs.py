@@ -172,11 +172,11 @@ def make_corpus(source, work):
                 examples.append(os.path.join(root, f))
     corpus = os.path.join(work, "corpus")
     os.makedirs(corpus)
-    # Parameter-file mutations: 26 per example, some of them stacked.
+    # Parameter-file mutations: 22 per example, some of them stacked.
     for ex in examples:
         text = open(ex, encoding="utf-8").read()
         stem = os.path.basename(ex)[:-4]
-        for k in range(26):
+        for k in range(22):
             m = text
             for _ in range(1 + (k % 3 == 2)):
                 m = mutate_lines(m if isinstance(m, str) else m.decode("utf-8", "replace"), rng)

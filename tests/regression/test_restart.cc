@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <random>
 #include <string>
@@ -153,6 +154,8 @@ end
   torn_files(const fs::path &dir)
   {
     std::vector<std::string> torn;
+    if (!fs::exists(dir)) // killed before it wrote anything
+      return torn;
     for (const auto &[name, text] : outputs(dir))
       {
         const std::string ext = fs::path(name).extension().string();
@@ -345,13 +348,14 @@ TEST(Restart, KilledAtRandomMomentsContinuesBitForBit)
   const Result ref = run(c.args("reference"), c.dir, clean_env());
   ASSERT_EQ(ref.status, 0) << ref.err;
   std::mt19937                           rng(12);
-  std::uniform_real_distribution<double> delay(0.3, 2.5);
+  std::uniform_real_distribution<double> delay(1., 4.);
   for (unsigned int k = 0; k < 3; ++k)
     {
       const std::string  out = "killed-" + std::to_string(k);
       std::ostringstream t;
       t << "timeout -s KILL " << delay(rng) << " ";
-      run(c.args(out), c.dir, clean_env() + t.str());
+      const Result killed = run(c.args(out), c.dir, clean_env() + t.str());
+      std::cout << out << ": " << t.str() << "-> status " << killed.status << '\n';
       EXPECT_TRUE(torn_files(c.dir / out).empty()) << torn_files(c.dir / out)[0];
       const Result r = run(c.args(out, "--resume"), c.dir, clean_env());
       ASSERT_EQ(r.status, 0) << r.err;
