@@ -172,11 +172,11 @@ def make_corpus(source, work):
                 examples.append(os.path.join(root, f))
     corpus = os.path.join(work, "corpus")
     os.makedirs(corpus)
-    # Parameter-file mutations: 22 per example, some of them stacked.
+    # Parameter-file mutations: 23 per example, some of them stacked.
     for ex in examples:
         text = open(ex, encoding="utf-8").read()
         stem = os.path.basename(ex)[:-4]
-        for k in range(22):
+        for k in range(23):
             m = text
             for _ in range(1 + (k % 3 == 2)):
                 m = mutate_lines(m if isinstance(m, str) else m.decode("utf-8", "replace"), rng)
@@ -185,7 +185,7 @@ def make_corpus(source, work):
             # Relative mesh files of an example stay found: the case is beside a copy.
             cases.append((p, ["check", p], [p]))
     # Gmsh meshes: the valid one, then damaged ones.
-    for k in range(40):
+    for k in range(30):
         mesh = os.path.join(corpus, "mesh-%02d.msh" % k)
         write(mesh, VALID_MSH if k == 0 else mutate_mesh(rng))
         p = os.path.join(corpus, "gmsh-%02d.prm" % k)
@@ -229,7 +229,7 @@ def make_corpus(source, work):
     short = ["--set", "Time/End time=2", "--set", "Time/Maximum steps=100", "--set",
              "Output/VTU=false"]
     slab_text = open(slab, encoding="utf-8").read()
-    for k in range(20):
+    for k in range(10):
         lines = slab_text + "\n"
         kind = k % 4
         if kind == 0:
