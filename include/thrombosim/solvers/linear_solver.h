@@ -23,9 +23,21 @@ namespace thrombosim
   public:
     struct Settings
     {
-      bool         direct         = true;
-      double       tolerance      = 0.; // iterative: relative to |rhs|
-      unsigned int max_iterations = 0;  // iterative
+      /**
+       * mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0); direct: KLU
+       * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise.
+       */
+      enum class Method
+      {
+        direct,
+        mumps,
+        klu,
+        iterative
+      } method = Method::direct;
+      /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
+      unsigned int direct_threshold = 2000;
+      double       tolerance        = 0.; // iterative: relative to |rhs|
+      unsigned int max_iterations   = 0;  // iterative
     };
 
     explicit LinearSolver(const Settings &settings);
@@ -37,6 +49,13 @@ namespace thrombosim
     solve(const dealii::TrilinosWrappers::SparseMatrix &A,
           dealii::TrilinosWrappers::MPI::Vector        &x,
           dealii::TrilinosWrappers::MPI::Vector        &b);
+
+    /**
+     * Frees the factorisation while its matrix still exists (Amesos' MUMPS reads the
+     * matrix's communicator when it is destroyed): call before the matrix goes.
+     */
+    void
+    release();
 
   private:
     const Settings s;
