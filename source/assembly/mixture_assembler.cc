@@ -10,6 +10,7 @@
 
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
 
 #include <string>
 
@@ -204,8 +205,12 @@ namespace thrombosim
           }
         catch (const PhysicsError &ex)
           {
+            // Where: the cell centre (axisymmetric: r, z), so that a user finds the place.
             copy.failed  = true;
-            copy.failure = ex.what();
+            copy.failure = std::string(ex.what()) + " in the cell centred at (";
+            for (unsigned int d = 0; d < dim; ++d)
+              copy.failure += (d ? ", " : "") + scientific(cell->center()[d]);
+            copy.failure += ") mm";
           }
       };
     const auto copier = [&](const CellCopy &copy) {
