@@ -220,7 +220,14 @@ end
     c.dir      = scratch(name);
     c.prm      = c.dir / "case.prm";
     c.launcher = launcher;
-    std::ofstream(c.prm) << thrombus_case;
+    std::ofstream(c.prm) << thrombus_case
+                         // Two ranks: KLU, not the default MUMPS, whose distributed
+                         // factorisation differs from run to run in the last bits (1e-14
+                         // relative measured between two uninterrupted runs): the restart
+                         // itself is exact, and only a deterministic solver shows it.
+                         << (launcher.empty() ?
+                               "" :
+                               "subsection Linear solver\n  set Type = klu\nend\n");
     return c;
   }
 
