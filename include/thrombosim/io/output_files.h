@@ -22,8 +22,9 @@ namespace thrombosim
 
   /**
    * A file that grows by whole lines: @p head (ending in a newline) replaces any earlier
-   * file atomically (write_atomically), then append() adds text that was computed. Each piece goes to the file in one
-   * write(2), so that a run killed at any moment leaves every line it finished and none torn.
+   * file atomically (write_atomically), then append() adds text that was computed. Each piece goes
+   * to the file in one write(2), so that a run killed at any moment leaves every line it finished
+   * and none torn.
    */
   class AppendedFile
   {
