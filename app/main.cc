@@ -262,10 +262,8 @@ main(int argc, char **argv)
   const int code    = without_mpi(argc, argv, handled);
   if (handled)
     return code;
-  // A process started without a launcher is an MPI singleton: it needs no daemon (OpenMPI
-  // would fork one, orted, at every start). The user's own setting wins.
-  if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr)
-    setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+  // (OpenMPI's isolated singletons, without the orted daemon, would start faster, but
+  // several started at once collide on their session folders: a sweep's runs failed.)
   std::string                              threads_error;
   const unsigned int                       threads = requested_threads(argc, argv, threads_error);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads);

@@ -222,7 +222,28 @@ namespace thrombosim
           }
       }
     if (m.type == "gmsh")
-      check_problem_size(par, coarse.n_active_cells());
+      {
+        check_problem_size(par, coarse.n_active_cells());
+        // Coordinates that are not finite, or so large that lengths and volumes overflow,
+        // would reach the partitioner and the constraints as NaN (a crash there, not a
+        // message): refuse them here, naming the vertex; so too a cell of no volume.
+        const auto &vertices = coarse.get_vertices();
+        for (unsigned int i = 0; i < vertices.size(); ++i)
+          for (unsigned int d = 0; d < dim; ++d)
+            if (!std::isfinite(vertices[i][d]) || std::abs(vertices[i][d]) > 1e30)
+              throw InputError("Mesh/File: '" + m.file + "': vertex " + std::to_string(i + 1) +
+                               " has the coordinate " + scientific(vertices[i][d]) +
+                               " (not finite, or beyond 1e30 mm)");
+        for (const auto &cell : coarse.active_cell_iterators())
+          {
+            const double v = cell->measure();
+            if (!std::isfinite(v) || !(v > 0.))
+              throw InputError("Mesh/File: '" + m.file + "': the cell at " +
+                               std::to_string(cell->center()[0]) + ", " +
+                               std::to_string(cell->center()[1]) + " has the volume " +
+                               scientific(v) + " (inverted or degenerate)");
+          }
+      }
     if (m.distortion > 0.)
       GridTools::distort_random(m.distortion, coarse, true, 12345u);
     if (axisymmetric)
