@@ -59,7 +59,9 @@ add_library(thrombosim_lib
   source/problems/analytic/prestretched_tube.cc
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
+  source/problems/mixture_problem_checkpoint.cc
   source/problems/mixture_problem_diagnostics.cc
+  source/problems/mixture_problem_setup.cc
   source/problems/material_point.cc
   source/problems/fit.cc
   source/problems/vessel_mesh.cc

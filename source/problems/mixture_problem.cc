@@ -1,37 +1,28 @@
 /**
  * @file
- * The mixture problem of a run (problems/mixture_problem.h) and the library's entry points.
+ * The mixture problem of a run (problems/mixture_problem.h): its parts wired, the Newton
+ * system it is, the history commit, the time loop; and the library's entry points (run,
+ * jacobian_error). Set-up: mixture_problem_setup.cc; checkpoints and restart:
+ * mixture_problem_checkpoint.cc; log, progress and the Jacobian check:
+ * mixture_problem_diagnostics.cc.
  */
 
-#include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_values.h>
-#include <deal.II/hp/fe_values.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/full_matrix.h>
-#include <deal.II/lac/sparsity_tools.h>
-#include <deal.II/numerics/vector_tools.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/material_parameters.h>
-#include <thrombosim/io/output_files.h>
-#include <thrombosim/problems/meshes.h>
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
-#include <random>
-#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -116,261 +107,6 @@ namespace thrombosim
                            "' of boundary " + std::to_string(e.boundary_id) +
                            " is not one of: " + allowed);
       }
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::check_boundary_ids() const
-  {
-    std::vector<types::boundary_id>              local = tria.get_boundary_ids();
-    std::vector<std::vector<types::boundary_id>> all   = Utilities::MPI::all_gather(mpi, local);
-    std::set<types::boundary_id>                 ids;
-    for (const auto &v : all)
-      ids.insert(v.begin(), v.end());
-    auto check = [&](const std::vector<BoundaryEntry> &list, const std::string &name) {
-      for (const BoundaryEntry &e : list)
-        if (!ids.count(e.boundary_id))
-          {
-            std::string present;
-            for (const auto id : ids)
-              present += " " + std::to_string(id);
-            throw InputError("Boundary conditions/" + name + ": the mesh has no boundary id " +
-                             std::to_string(e.boundary_id) + " (ids present:" + present + ")");
-          }
-    };
-    check(par.bc.displacement, "Displacement");
-    check(par.bc.pressure, "Pressure");
-    check(par.bc.fluid_pressure, "Fluid pressure");
-    check(par.bc.fluid_flux, "Fluid flux");
-    if (!par.mesh.solid_regions.empty())
-      ids.insert(par.mesh.interface_id);
-    check(par.bc.concentration, "Concentration");
-    check(par.bc.solute_flux, "Solute flux");
-    for (const unsigned int id : par.output.boundary_reports)
-      {
-        if (!par.mesh.solid_regions.empty() && id == par.mesh.interface_id)
-          throw InputError("Output/Boundary reports: " + std::to_string(id) +
-                           " is the mixture/solid interface (Mesh/Interface id), which is "
-                           "inside the mesh; only outer boundaries can be reported");
-        if (!ids.count(id))
-          throw InputError("Output/Boundary reports: the mesh has no boundary id " +
-                           std::to_string(id));
-      }
-    // Every solid region must name cells of the mesh.
-    std::set<types::material_id> materials;
-    for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned())
-        materials.insert(cell->material_id());
-    std::set<types::material_id> all_materials;
-    for (const auto &v : Utilities::MPI::all_gather(
-           mpi, std::vector<types::material_id>(materials.begin(), materials.end())))
-      all_materials.insert(v.begin(), v.end());
-    for (const unsigned int id : par.mesh.solid_regions)
-      if (!all_materials.count(id))
-        {
-          std::string present;
-          for (const auto m : all_materials)
-            present += " " + std::to_string(m);
-          throw InputError("Mesh/Solid regions: no cell has material id " + std::to_string(id) +
-                           " (ids present:" + present + ")");
-        }
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::setup()
-  {
-    make_mesh<dim>(par, tria);
-    check_boundary_ids();
-    disc.distribute(par);
-    solution.reinit(disc.owned, mpi);
-    solution_ghosted.reinit(disc.owned, disc.relevant, mpi);
-    set_initial_state();
-
-    // The sparsity pattern must hold every Dirichlet coupling that any constraint set makes.
-    bcs.compute_dirichlet_targets(0.);
-    bcs.make_constraints(false, solution_ghosted);
-    DynamicSparsityPattern dsp(disc.relevant);
-    DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, bcs.constraints, true);
-    SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, mpi, disc.relevant);
-    linear_solver.release(); // its factorisation refers to the old matrix
-    jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
-
-    std::vector<double> c0;
-    for (unsigned int k = 0; k < disc.n_solutes; ++k)
-      c0.push_back(initial_concentration(k));
-    assembler.setup_history(c0);
-    set_time(0.);
-    step_data.reaction_dt = 0.;
-    commit_history(); // the storage terms of the initial state, region values included
-    {
-      std::set<types::material_id> local_ids;
-      for (const auto &cell : disc.dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned() && !disc.is_solid(cell))
-          local_ids.insert(cell->material_id());
-      std::set<types::material_id> all_ids;
-      for (const auto &v : Utilities::MPI::all_gather(
-             mpi, std::vector<types::material_id>(local_ids.begin(), local_ids.end())))
-        all_ids.insert(v.begin(), v.end());
-      mixture_ids.assign(all_ids.begin(), all_ids.end());
-    }
-    {
-      hp::FEValues<dim> fv(disc.mapping,
-                           disc.fe,
-                           disc.quadrature,
-                           update_quadrature_points | update_JxW_values);
-      double            volume = 0.;
-      for (const auto &cell : disc.dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            fv.reinit(cell);
-            const auto &v = fv.get_present_fe_values();
-            for (unsigned int q = 0; q < v.n_quadrature_points; ++q)
-              volume += v.JxW(q) * disc.weight(v.quadrature_point(q));
-          }
-      summary.reference_volume = Utilities::MPI::sum(volume, mpi);
-    }
-    summary.n_dofs  = disc.dof_handler.n_dofs();
-    summary.n_cells = tria.n_global_active_cells();
-    reports = std::make_unique<Reports<dim>>(disc, assembler, material, par, mixture_ids, summary);
-    checkpoints = std::make_unique<Checkpoints<dim>>(disc, assembler, par, prm_text);
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::set_restart(const std::string &directory,
-                                   const bool         if_any,
-                                   const bool         force)
-  {
-    restart_directory = directory;
-    restart_if_any    = if_any;
-    force_restart     = force;
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::set_initial_state()
-  {
-    // Initial state: u = 0, c = the initial concentrations, and p-tilde such that the fluid
-    // pressure p = p-tilde + R theta Phi sum c is zero.
-    {
-      std::vector<double> initial(disc.n_components, 0.);
-      for (unsigned int k = 0; k < disc.n_solutes; ++k)
-        {
-          initial[dim + 1 + k] = initial_concentration(k);
-          initial[dim] -= material.transport().R_theta_Phi * initial_concentration(k);
-        }
-      VectorTools::interpolate(disc.mapping,
-                               disc.dof_handler,
-                               Functions::ConstantFunction<dim>(initial),
-                               solution);
-      // Per-region initial concentrations (and the matching p-tilde), cell by cell; a dof shared
-      // by several cells of the region is corrected once.
-      std::vector<types::global_dof_index>                       dofs;
-      std::set<std::pair<types::global_dof_index, unsigned int>> corrected;
-      for (unsigned int k = 0; k < disc.n_solutes; ++k)
-        for (const auto &[id, value] : set_by_stage(k) ?
-                                         std::vector<std::pair<unsigned int, double>>() :
-                                         par.solutes.list[k].initial_by_region)
-          for (const auto &cell : disc.dof_handler.active_cell_iterators())
-            if (cell->is_locally_owned() && cell->material_id() == id && !disc.is_solid(cell))
-              {
-                const auto &cfe = cell->get_fe();
-                dofs.resize(cfe.n_dofs_per_cell());
-                cell->get_dof_indices(dofs);
-                for (unsigned int i = 0; i < dofs.size(); ++i)
-                  if (disc.owned.is_element(dofs[i]))
-                    {
-                      const unsigned int c = cfe.system_to_component_index(i).first;
-                      if (c == dim + 1 + k)
-                        solution[dofs[i]] = value;
-                      else if (c == dim && corrected.insert({dofs[i], k}).second)
-                        solution[dofs[i]] =
-                          double(solution[dofs[i]]) -
-                          material.transport().R_theta_Phi * (value - par.solutes.list[k].initial);
-                    }
-              }
-      solution.compress(VectorOperation::insert);
-      solution_ghosted = solution;
-    }
-  }
-
-
-
-  template <int dim>
-  bool
-  MixtureProblem<dim>::set_by_stage(const unsigned int k) const
-  {
-    for (const Parameters::Stage &st : par.stages)
-      for (const std::string &name : st.set_solutes)
-        if (name == par.solutes.list[k].name)
-          return true;
-    return false;
-  }
-
-
-
-  template <int dim>
-  double
-  MixtureProblem<dim>::initial_concentration(const unsigned int k) const
-  {
-    return set_by_stage(k) ? 0. : par.solutes.list[k].initial;
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::start_stage(const Parameters::Stage &stage)
-  {
-    log_line("stage " + stage.name + " from t = " + scientific(step_data.time) + " s");
-    if (stage.set_solutes.empty())
-      return;
-    // Each solute the stage sets goes from 0 to its initial (or region) concentration in the
-    // mixture cells, at constant fluid pressure p = p-tilde + R theta Phi sum c.
-    std::vector<types::global_dof_index> dofs;
-    std::set<types::global_dof_index>    done;
-    for (const std::string &name : stage.set_solutes)
-      {
-        const unsigned int k   = bcs.solute_index(name);
-        const auto        &sol = par.solutes.list[k];
-        done.clear();
-        for (const auto &cell : disc.dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned() && !disc.is_solid(cell))
-            {
-              double value = sol.initial;
-              for (const auto &[id, v] : sol.initial_by_region)
-                if (cell->material_id() == id)
-                  value = v;
-              const auto &cfe = cell->get_fe();
-              dofs.resize(cfe.n_dofs_per_cell());
-              cell->get_dof_indices(dofs);
-              for (unsigned int i = 0; i < dofs.size(); ++i)
-                if (disc.owned.is_element(dofs[i]) && done.insert(dofs[i]).second)
-                  {
-                    const unsigned int c = cfe.system_to_component_index(i).first;
-                    if (c == dim + 1 + k)
-                      solution[dofs[i]] = value;
-                    else if (c == dim)
-                      // Written, not added: mixing add and set on a Trilinos vector makes a
-                      // rank assemble (collectively) when the mode switches: a deadlock.
-                      solution[dofs[i]] =
-                        double(solution[dofs[i]]) - material.transport().R_theta_Phi * value;
-                  }
-            }
-      }
-    solution.compress(VectorOperation::insert);
-    solution_ghosted = solution;
-    // The storage terms of the new state: the step after it sees no jump.
-    commit_history();
   }
 
 
@@ -506,37 +242,7 @@ namespace thrombosim
       }
     } guard{this};
     const bool restart = !restart_directory.empty();
-    if (!par.output.directory.empty())
-      {
-        // Rank 0 makes the folder; every rank learns whether it could, so that a failure
-        // ends all of them with the same message (and none waits in a barrier).
-        std::string failure;
-        if (root)
-          try
-            {
-              make_directory(par.output.directory);
-              write_atomically(par.output.directory + "/parameters.prm", prm_text);
-              // A restart continues the log; a new run starts it, and the checkpoints of an
-              // earlier run in the folder would only mislead a later --resume.
-              if (!restart)
-                {
-                  std::error_code ec;
-                  std::filesystem::remove_all(par.output.directory + "/checkpoints", ec);
-                }
-              log.open(par.output.directory + "/log.txt",
-                       restart ? std::ios::app : std::ios::trunc);
-              if (!log)
-                throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
-                                 "/log.txt'");
-            }
-          catch (const std::exception &e)
-            {
-              failure = e.what();
-            }
-        failure = Utilities::MPI::broadcast(mpi, failure, 0);
-        if (!failure.empty())
-          throw InputError(failure);
-      }
+    open_output_directory(restart);
     log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
              " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
@@ -550,81 +256,20 @@ namespace thrombosim
     set_time(ts.start_time);
     step_data.reaction_dt = 0.;
     solution_ghosted      = solution;
+    position              = LoopPosition();
+    position.stage_start  = ts.start_time;
     // The stages, in order: each starts when the time reaches its start.
-    std::size_t next_stage   = 0;
-    double      stage_start  = ts.start_time;
-    const auto  start_stages = [&]() {
-      while (next_stage < par.stages.size() &&
-             step_data.time >= stage_start - 1e-12 * std::max(1., std::abs(stage_start)))
+    const auto start_stages = [&]() {
+      while (position.next_stage < par.stages.size() &&
+             step_data.time >=
+               position.stage_start - 1e-12 * std::max(1., std::abs(position.stage_start)))
         {
-          start_stage(par.stages[next_stage]);
-          stage_start += par.stages[next_stage].duration;
-          ++next_stage;
+          start_stage(par.stages[position.next_stage]);
+          position.stage_start += par.stages[position.next_stage].duration;
+          ++position.next_stage;
         }
     };
-    unsigned int step = 0, cuts = 0;
-    unsigned int vtu_step = 0; // the step of the last VTU output
-
-    // Checkpoints: the state after a converged step (doc/running.md).
-    double     last_checkpoint = 0.;
-    const auto checkpoint      = [&](const std::string &why) {
-      last_checkpoint = timer.wall_time();
-      if (par.output.directory.empty())
-        return;
-      RunState rs;
-      rs.step        = step;
-      rs.cuts        = cuts;
-      rs.next_stage  = next_stage;
-      rs.stage_start = stage_start;
-      rs.stepper     = stepper.state();
-      rs.newton      = newton.scales();
-      rs.summary     = summary;
-      rs.pvd_records = writer.records();
-      checkpoints->write(par.output.directory, rs, solution);
-      if (log.is_open())
-        log << "checkpoint after step " << step << " at t = " << step_data.time << " (" << why
-            << ")\n";
-    };
-    const auto write_vtu = [&]() {
-      writer.write(step, solution_ghosted, step_data);
-      vtu_step = step;
-    };
-
-    bool restarted = false;
-    if (restart)
-      {
-        RunState                 rs;
-        std::vector<std::string> messages;
-        restarted = checkpoints->read(restart_directory, force_restart, rs, solution, messages);
-        for (const std::string &m : messages)
-          log_line(m);
-        if (!restarted && !restart_if_any)
-          throw InputError("--restart: " + restart_directory +
-                           " holds no checkpoint (no checkpoints/step-* folder)");
-        if (restarted)
-          {
-            step        = rs.step;
-            cuts        = rs.cuts;
-            next_stage  = rs.next_stage;
-            stage_start = rs.stage_start;
-            stepper.restore(rs.stepper);
-            newton.restore(rs.newton);
-            summary.steps                   = rs.summary.steps;
-            summary.failed_steps            = rs.summary.failed_steps;
-            summary.newton_iterations       = rs.summary.newton_iterations;
-            summary.probes                  = rs.summary.probes;
-            summary.boundaries              = rs.summary.boundaries;
-            summary.amounts                 = rs.summary.amounts;
-            summary.newton                  = rs.summary.newton;
-            summary.direction_tables        = rs.summary.direction_tables;
-            summary.max_generations         = rs.summary.max_generations;
-            summary.history_bytes_per_point = rs.summary.history_bytes_per_point;
-            writer.restore_records(rs.pvd_records);
-            vtu_step         = step;
-            solution_ghosted = solution;
-            set_time(stepper.time());
-          }
-      }
+    const bool restarted = restart && resume(stepper);
     if (!restarted)
       {
         start_stages();
@@ -633,7 +278,7 @@ namespace thrombosim
       }
 
     check_step_count(ts);
-    const unsigned int first_step = step;
+    const unsigned int first_step = position.step;
     while (!stepper.finished())
       {
         start_stages();
@@ -645,7 +290,7 @@ namespace thrombosim
         NewtonHistory hist;
         hist.time = time;
         if (log.is_open())
-          log << "step " << step + 1 << ": t = " << time << " dt = " << dt << '\n';
+          log << "step " << position.step + 1 << ": t = " << time << " dt = " << dt << '\n';
         bool converged = false;
         try
           {
@@ -656,9 +301,9 @@ namespace thrombosim
             fault_site("step");
             stepper.accept(its);
             set_time(stepper.time());
-            ++step;
-            cuts      = 0;
-            converged = true;
+            const unsigned int step = ++position.step;
+            position.cuts           = 0;
+            converged               = true;
             summary.newton_iterations += its;
             summary.newton.push_back(hist);
             // before the commit: the reactions need the old state
@@ -688,13 +333,13 @@ namespace thrombosim
             if (converged)
               throw; // an output of a converged step failed (a probe): not a step to cut
             ++summary.failed_steps;
-            ++cuts;
+            ++position.cuts;
             solution         = saved;
             solution_ghosted = solution;
             set_time(t_old);
             log_line("step failed at t = " + scientific(t_old + dt) + " (dt = " + scientific(dt) +
                      "): " + e.what() + "; cutting the step");
-            if (cuts == 3)
+            if (position.cuts == 3)
               log_line(
                 "  3 cuts in a row have not helped: a failure that does not go away with a "
                 "smaller step comes from a load applied at once (ramp it with a load curve, or a "
@@ -704,60 +349,36 @@ namespace thrombosim
             if (!stepper.reject())
               {
                 // The last converged state stays: its checkpoint, and its VTU if not written.
-                checkpoint("the run cannot go on");
-                if (vtu_step != step && par.output.vtu)
+                write_checkpoint(stepper, "the run cannot go on", timer.wall_time());
+                if (position.vtu_step != position.step && par.output.vtu)
                   write_vtu();
                 throw PhysicsError(
                   "cannot continue at t = " + scientific(t_old) + ": " + e.what() +
                   " even with the minimum step " + scientific(par.time.min_step) +
                   " s; the outputs and the checkpoint hold the last converged state (step " +
-                  std::to_string(step) + ", t = " + scientific(t_old) + " s)");
+                  std::to_string(position.step) + ", t = " + scientific(t_old) + " s)");
               }
           }
-        // Every rank takes the same decision: a signal may reach one rank only, the wall
-        // clock is rank 0's.
-        const bool by_steps =
-          converged && par.checkpoint.every_steps > 0 && step % par.checkpoint.every_steps == 0;
-        const bool by_must = converged && par.checkpoint.must_points && stepper.at_must_point();
-        const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()),
-                                       root && par.checkpoint.every_seconds > 0. &&
-                                           timer.wall_time() - last_checkpoint >=
-                                             par.checkpoint.every_seconds ?
-                                         1u :
-                                         0u};
-        unsigned int       all[2];
-        Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
-                            mpi,
-                            ArrayView<unsigned int>(all, 2));
-        if (all[0] != 0)
-          {
-            checkpoint("signal " + std::to_string(all[0]));
-            if (vtu_step != step && par.output.vtu)
-              write_vtu();
-            end_progress();
-            const std::string where = par.output.directory.empty() ?
-                                        std::string("no output directory: no checkpoint") :
-                                        "checkpoint in " + par.output.directory + "/checkpoints";
-            log_line("stopped by signal " + std::to_string(all[0]) + " after step " +
-                     std::to_string(step) + " at t = " + scientific(step_data.time) + " s (" +
-                     where + ")");
-            throw Interrupted("stopped by signal " + std::to_string(all[0]) + " after step " +
-                              std::to_string(step) + " at t = " + scientific(step_data.time) +
-                              " s (" + where + "); continue with the same command and --resume");
-          }
-        if (!stepper.finished() && (by_steps || by_must || (converged && all[1] != 0)))
-          checkpoint(by_steps ? "Checkpoint/Every steps" :
-                     by_must  ? "Checkpoint/At must points" :
-                                "Checkpoint/Every seconds");
+        checkpoint_after_step(stepper, converged, timer.wall_time());
       }
-    summary.steps        = step;
+    summary.steps        = position.step;
     summary.wall_seconds = timer.wall_time();
     end_progress();
-    log_line("done: " + std::to_string(step) + " steps, " +
+    log_line("done: " + std::to_string(position.step) + " steps, " +
              std::to_string(summary.newton_iterations) + " Newton iterations, " +
              std::to_string(summary.failed_steps) + " failed steps, " +
              scientific(summary.wall_seconds) + " s");
     return summary;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::write_vtu()
+  {
+    writer.write(position.step, solution_ghosted, step_data);
+    position.vtu_step = position.step;
   }
 
 

@@ -981,7 +981,8 @@ TEST(CommandLine, TerminalProgressAndMessages)
   const std::string out2 = (d / "tty2.txt").string();
   const std::string cmd2 = "script -qec '" + binary() + " run " + (d / "fail.prm").string() +
                            " -o " + (d / "out2").string() + "' " + out2 + " > /dev/null 2>&1";
-  std::system(cmd2.c_str());
+  const int rc2 = std::system(cmd2.c_str()); // the run fails: its status is script's
+  (void)rc2;
   const std::string t2  = read_text(out2);
   const auto        err = t2.find("error:");
   ASSERT_NE(err, std::string::npos) << t2;

@@ -119,8 +119,10 @@ TEST(OcclusiveThrombus, FibroblastsInvadeFromTheWall)
 {
   for (const auto &r : thrombus().probes.rows)
     if (r[0] <= 7. * day * (1. + 1e-12))
-      for (const char *c : {"axis_fb", "mid_fb", "near_wall_fb"})
-        EXPECT_EQ(r[thrombus().probes.column(c)], 0.) << c << " at t = " << r[0];
+      {
+        for (const char *c : {"axis_fb", "mid_fb", "near_wall_fb"})
+          EXPECT_EQ(r[thrombus().probes.column(c)], 0.) << c << " at t = " << r[0];
+      }
   const double wall14 = probe(14. * day, "near_wall_fb"), axis14 = probe(14. * day, "axis_fb");
   EXPECT_GT(wall14, 5. * axis14);
   EXPECT_GT(probe(14. * day, "mid_fb"), axis14);

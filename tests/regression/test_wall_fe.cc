@@ -177,7 +177,9 @@ TEST(WallFE, DisplacementElementLocks)
       std::cout << "  Q1/P0 three-field, " << n << " cells: u_r(A) error " << e.u
                 << ", axial force error " << e.N << std::endl;
       if (n == 8)
-        EXPECT_LT(e.u, 5e-3);
+        {
+          EXPECT_LT(e.u, 5e-3);
+        }
     }
   for (const unsigned int degree : {1u, 2u})
     {

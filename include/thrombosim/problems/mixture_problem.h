@@ -130,6 +130,17 @@ namespace thrombosim
     std::string                       restart_directory;
     bool                              restart_if_any = false, force_restart = false;
 
+    /** Where the time loop is: what a checkpoint saves besides the state and the tables. */
+    struct LoopPosition
+    {
+      unsigned int step            = 0; // converged steps
+      unsigned int cuts            = 0; // failed attempts in a row
+      unsigned int vtu_step        = 0; // the step of the last VTU output
+      std::size_t  next_stage      = 0;
+      double       stage_start     = 0.;
+      double       last_checkpoint = 0.; // wall time
+    } position;
+
     /** The step being solved: time, dt, the reaction part of the step, loads. */
     StepData      step_data;
     std::string   history_report; // memory of the fibre history, after each commit
@@ -156,6 +167,24 @@ namespace thrombosim
     start_stage(const Parameters::Stage &stage);
     void
     commit_history();
+    /** The VTU of the current state (step position.step). */
+    void
+    write_vtu();
+    /** Makes the output folder and opens the log (a restart continues it); collective. */
+    void
+    open_output_directory(const bool restart);
+    /** A checkpoint of the converged state (problems/mixture_problem_checkpoint.cc). */
+    void
+    write_checkpoint(const TimeStepper &stepper, const std::string &why, const double wall_time);
+    /** Restores the newest valid checkpoint of restart_directory; false if there is none. */
+    bool
+    resume(TimeStepper &stepper);
+    /**
+     * After each attempted step: the checkpoints the Checkpoint section asks for, and at a
+     * signal (on any rank) a checkpoint, the VTU and Interrupted.
+     */
+    void
+    checkpoint_after_step(const TimeStepper &stepper, const bool converged, const double wall_time);
     /** A line of the log; also on the console (over the progress display on a terminal). */
     void
     log_line(const std::string &s);

@@ -1,0 +1,190 @@
+/**
+ * @file
+ * The mixture problem's durable side (problems/mixture_problem.h, doc/running.md): the run's
+ * output folder, the checkpoints the time loop writes (Checkpoint section, must-points, a
+ * signal, a run that cannot go on) and the restart from them. The files themselves are
+ * io/checkpoint.h's.
+ */
+
+#include <deal.II/base/mpi.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/interruption.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/io/output_files.h>
+#include <thrombosim/problems/mixture_problem.h>
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_restart(const std::string &directory,
+                                   const bool         if_any,
+                                   const bool         force)
+  {
+    restart_directory = directory;
+    restart_if_any    = if_any;
+    force_restart     = force;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::open_output_directory(const bool restart)
+  {
+    if (par.output.directory.empty())
+      return;
+    // Rank 0 makes the folder; every rank learns whether it could, so that a failure ends all
+    // of them with the same message (and none waits in a barrier).
+    std::string failure;
+    if (Utilities::MPI::this_mpi_process(mpi) == 0)
+      try
+        {
+          make_directory(par.output.directory);
+          write_atomically(par.output.directory + "/parameters.prm", prm_text);
+          // A restart continues the log; a new run starts it, and the checkpoints of an
+          // earlier run in the folder would only mislead a later --resume.
+          if (!restart)
+            {
+              std::error_code ec;
+              std::filesystem::remove_all(par.output.directory + "/checkpoints", ec);
+            }
+          log.open(par.output.directory + "/log.txt", restart ? std::ios::app : std::ios::trunc);
+          if (!log)
+            throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
+                             "/log.txt'");
+        }
+      catch (const std::exception &e)
+        {
+          failure = e.what();
+        }
+    failure = Utilities::MPI::broadcast(mpi, failure, 0);
+    if (!failure.empty())
+      throw InputError(failure);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::write_checkpoint(const TimeStepper &stepper,
+                                        const std::string &why,
+                                        const double       wall_time)
+  {
+    position.last_checkpoint = wall_time;
+    if (par.output.directory.empty())
+      return;
+    RunState rs;
+    rs.step        = position.step;
+    rs.cuts        = position.cuts;
+    rs.next_stage  = position.next_stage;
+    rs.stage_start = position.stage_start;
+    rs.stepper     = stepper.state();
+    rs.newton      = newton.scales();
+    rs.summary     = summary;
+    rs.pvd_records = writer.records();
+    checkpoints->write(par.output.directory, rs, solution);
+    if (log.is_open())
+      log << "checkpoint after step " << position.step << " at t = " << step_data.time << " ("
+          << why << ")\n";
+  }
+
+
+
+  template <int dim>
+  bool
+  MixtureProblem<dim>::resume(TimeStepper &stepper)
+  {
+    RunState                 rs;
+    std::vector<std::string> messages;
+    const bool               restarted =
+      checkpoints->read(restart_directory, force_restart, rs, solution, messages);
+    for (const std::string &m : messages)
+      log_line(m);
+    if (!restarted && !restart_if_any)
+      throw InputError("--restart: " + restart_directory +
+                       " holds no checkpoint (no checkpoints/step-* folder)");
+    if (!restarted)
+      return false;
+    position.step        = rs.step;
+    position.cuts        = rs.cuts;
+    position.next_stage  = rs.next_stage;
+    position.stage_start = rs.stage_start;
+    position.vtu_step    = rs.step;
+    stepper.restore(rs.stepper);
+    newton.restore(rs.newton);
+    // The tables and counters so far; the mesh counts are this run's own.
+    summary.steps                   = rs.summary.steps;
+    summary.failed_steps            = rs.summary.failed_steps;
+    summary.newton_iterations       = rs.summary.newton_iterations;
+    summary.probes                  = rs.summary.probes;
+    summary.boundaries              = rs.summary.boundaries;
+    summary.amounts                 = rs.summary.amounts;
+    summary.newton                  = rs.summary.newton;
+    summary.direction_tables        = rs.summary.direction_tables;
+    summary.max_generations         = rs.summary.max_generations;
+    summary.history_bytes_per_point = rs.summary.history_bytes_per_point;
+    writer.restore_records(rs.pvd_records);
+    solution_ghosted = solution;
+    set_time(stepper.time());
+    return true;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::checkpoint_after_step(const TimeStepper &stepper,
+                                             const bool         converged,
+                                             const double       wall_time)
+  {
+    const bool root = Utilities::MPI::this_mpi_process(mpi) == 0;
+    // Every rank takes the same decision: a signal may reach one rank only, the wall clock is
+    // rank 0's.
+    const bool by_steps = converged && par.checkpoint.every_steps > 0 &&
+                          position.step % par.checkpoint.every_steps == 0;
+    const bool by_must = converged && par.checkpoint.must_points && stepper.at_must_point();
+    const bool by_time = root && par.checkpoint.every_seconds > 0. &&
+                         wall_time - position.last_checkpoint >= par.checkpoint.every_seconds;
+    const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()), by_time ? 1u : 0u};
+    unsigned int       all[2];
+    Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
+                        mpi,
+                        ArrayView<unsigned int>(all, 2));
+    if (all[0] != 0)
+      {
+        const std::string signal = "signal " + std::to_string(all[0]);
+        write_checkpoint(stepper, signal, wall_time);
+        if (position.vtu_step != position.step && par.output.vtu)
+          write_vtu();
+        end_progress();
+        const std::string where = par.output.directory.empty() ?
+                                    std::string("no output directory: no checkpoint") :
+                                    "checkpoint in " + par.output.directory + "/checkpoints";
+        const std::string what  = "stopped by " + signal + " after step " +
+                                 std::to_string(position.step) +
+                                 " at t = " + scientific(step_data.time) + " s (" + where + ")";
+        log_line(what);
+        throw Interrupted(what + "; continue with the same command and --resume");
+      }
+    if (!stepper.finished() && (by_steps || by_must || (converged && all[1] != 0)))
+      write_checkpoint(stepper,
+                       by_steps ? "Checkpoint/Every steps" :
+                       by_must  ? "Checkpoint/At must points" :
+                                  "Checkpoint/Every seconds",
+                       wall_time);
+  }
+
+
+
+  template class MixtureProblem<2>;
+  template class MixtureProblem<3>;
+} // namespace thrombosim

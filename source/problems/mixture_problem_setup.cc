@@ -1,0 +1,274 @@
+/**
+ * @file
+ * The mixture problem's set-up (problems/mixture_problem.h): the mesh and its checks against
+ * the parameters, the spaces and the matrix pattern, the initial state, and the state changes a
+ * stage makes at its start.
+ */
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/hp/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/problems/meshes.h>
+#include <thrombosim/problems/mixture_problem.h>
+
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::check_boundary_ids() const
+  {
+    std::vector<types::boundary_id>              local = tria.get_boundary_ids();
+    std::vector<std::vector<types::boundary_id>> all   = Utilities::MPI::all_gather(mpi, local);
+    std::set<types::boundary_id>                 ids;
+    for (const auto &v : all)
+      ids.insert(v.begin(), v.end());
+    auto check = [&](const std::vector<BoundaryEntry> &list, const std::string &name) {
+      for (const BoundaryEntry &e : list)
+        if (!ids.count(e.boundary_id))
+          {
+            std::string present;
+            for (const auto id : ids)
+              present += " " + std::to_string(id);
+            throw InputError("Boundary conditions/" + name + ": the mesh has no boundary id " +
+                             std::to_string(e.boundary_id) + " (ids present:" + present + ")");
+          }
+    };
+    check(par.bc.displacement, "Displacement");
+    check(par.bc.pressure, "Pressure");
+    check(par.bc.fluid_pressure, "Fluid pressure");
+    check(par.bc.fluid_flux, "Fluid flux");
+    if (!par.mesh.solid_regions.empty())
+      ids.insert(par.mesh.interface_id);
+    check(par.bc.concentration, "Concentration");
+    check(par.bc.solute_flux, "Solute flux");
+    for (const unsigned int id : par.output.boundary_reports)
+      {
+        if (!par.mesh.solid_regions.empty() && id == par.mesh.interface_id)
+          throw InputError("Output/Boundary reports: " + std::to_string(id) +
+                           " is the mixture/solid interface (Mesh/Interface id), which is "
+                           "inside the mesh; only outer boundaries can be reported");
+        if (!ids.count(id))
+          throw InputError("Output/Boundary reports: the mesh has no boundary id " +
+                           std::to_string(id));
+      }
+    // Every solid region must name cells of the mesh.
+    std::set<types::material_id> materials;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        materials.insert(cell->material_id());
+    std::set<types::material_id> all_materials;
+    for (const auto &v : Utilities::MPI::all_gather(
+           mpi, std::vector<types::material_id>(materials.begin(), materials.end())))
+      all_materials.insert(v.begin(), v.end());
+    for (const unsigned int id : par.mesh.solid_regions)
+      if (!all_materials.count(id))
+        {
+          std::string present;
+          for (const auto m : all_materials)
+            present += " " + std::to_string(m);
+          throw InputError("Mesh/Solid regions: no cell has material id " + std::to_string(id) +
+                           " (ids present:" + present + ")");
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::setup()
+  {
+    make_mesh<dim>(par, tria);
+    check_boundary_ids();
+    disc.distribute(par);
+    solution.reinit(disc.owned, mpi);
+    solution_ghosted.reinit(disc.owned, disc.relevant, mpi);
+    set_initial_state();
+
+    // The sparsity pattern must hold every Dirichlet coupling that any constraint set makes.
+    bcs.compute_dirichlet_targets(0.);
+    bcs.make_constraints(false, solution_ghosted);
+    DynamicSparsityPattern dsp(disc.relevant);
+    DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, bcs.constraints, true);
+    SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, mpi, disc.relevant);
+    linear_solver.release(); // its factorisation refers to the old matrix
+    jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
+
+    std::vector<double> c0;
+    for (unsigned int k = 0; k < disc.n_solutes; ++k)
+      c0.push_back(initial_concentration(k));
+    assembler.setup_history(c0);
+    set_time(0.);
+    step_data.reaction_dt = 0.;
+    commit_history(); // the storage terms of the initial state, region values included
+    {
+      std::set<types::material_id> local_ids;
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() && !disc.is_solid(cell))
+          local_ids.insert(cell->material_id());
+      std::set<types::material_id> all_ids;
+      for (const auto &v : Utilities::MPI::all_gather(
+             mpi, std::vector<types::material_id>(local_ids.begin(), local_ids.end())))
+        all_ids.insert(v.begin(), v.end());
+      mixture_ids.assign(all_ids.begin(), all_ids.end());
+    }
+    {
+      hp::FEValues<dim> fv(disc.mapping,
+                           disc.fe,
+                           disc.quadrature,
+                           update_quadrature_points | update_JxW_values);
+      double            volume = 0.;
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fv.reinit(cell);
+            const auto &v = fv.get_present_fe_values();
+            for (unsigned int q = 0; q < v.n_quadrature_points; ++q)
+              volume += v.JxW(q) * disc.weight(v.quadrature_point(q));
+          }
+      summary.reference_volume = Utilities::MPI::sum(volume, mpi);
+    }
+    summary.n_dofs  = disc.dof_handler.n_dofs();
+    summary.n_cells = tria.n_global_active_cells();
+    reports = std::make_unique<Reports<dim>>(disc, assembler, material, par, mixture_ids, summary);
+    checkpoints = std::make_unique<Checkpoints<dim>>(disc, assembler, par, prm_text);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::set_initial_state()
+  {
+    // Initial state: u = 0, c = the initial concentrations, and p-tilde such that the fluid
+    // pressure p = p-tilde + R theta Phi sum c is zero.
+    {
+      std::vector<double> initial(disc.n_components, 0.);
+      for (unsigned int k = 0; k < disc.n_solutes; ++k)
+        {
+          initial[dim + 1 + k] = initial_concentration(k);
+          initial[dim] -= material.transport().R_theta_Phi * initial_concentration(k);
+        }
+      VectorTools::interpolate(disc.mapping,
+                               disc.dof_handler,
+                               Functions::ConstantFunction<dim>(initial),
+                               solution);
+      // Per-region initial concentrations (and the matching p-tilde), cell by cell; a dof shared
+      // by several cells of the region is corrected once.
+      std::vector<types::global_dof_index>                       dofs;
+      std::set<std::pair<types::global_dof_index, unsigned int>> corrected;
+      for (unsigned int k = 0; k < disc.n_solutes; ++k)
+        for (const auto &[id, value] : set_by_stage(k) ?
+                                         std::vector<std::pair<unsigned int, double>>() :
+                                         par.solutes.list[k].initial_by_region)
+          for (const auto &cell : disc.dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned() && cell->material_id() == id && !disc.is_solid(cell))
+              {
+                const auto &cfe = cell->get_fe();
+                dofs.resize(cfe.n_dofs_per_cell());
+                cell->get_dof_indices(dofs);
+                for (unsigned int i = 0; i < dofs.size(); ++i)
+                  if (disc.owned.is_element(dofs[i]))
+                    {
+                      const unsigned int c = cfe.system_to_component_index(i).first;
+                      if (c == dim + 1 + k)
+                        solution[dofs[i]] = value;
+                      else if (c == dim && corrected.insert({dofs[i], k}).second)
+                        solution[dofs[i]] =
+                          double(solution[dofs[i]]) -
+                          material.transport().R_theta_Phi * (value - par.solutes.list[k].initial);
+                    }
+              }
+      solution.compress(VectorOperation::insert);
+      solution_ghosted = solution;
+    }
+  }
+
+
+
+  template <int dim>
+  bool
+  MixtureProblem<dim>::set_by_stage(const unsigned int k) const
+  {
+    for (const Parameters::Stage &st : par.stages)
+      for (const std::string &name : st.set_solutes)
+        if (name == par.solutes.list[k].name)
+          return true;
+    return false;
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::initial_concentration(const unsigned int k) const
+  {
+    return set_by_stage(k) ? 0. : par.solutes.list[k].initial;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::start_stage(const Parameters::Stage &stage)
+  {
+    log_line("stage " + stage.name + " from t = " + scientific(step_data.time) + " s");
+    if (stage.set_solutes.empty())
+      return;
+    // Each solute the stage sets goes from 0 to its initial (or region) concentration in the
+    // mixture cells, at constant fluid pressure p = p-tilde + R theta Phi sum c.
+    std::vector<types::global_dof_index> dofs;
+    std::set<types::global_dof_index>    done;
+    for (const std::string &name : stage.set_solutes)
+      {
+        const unsigned int k   = bcs.solute_index(name);
+        const auto        &sol = par.solutes.list[k];
+        done.clear();
+        for (const auto &cell : disc.dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() && !disc.is_solid(cell))
+            {
+              double value = sol.initial;
+              for (const auto &[id, v] : sol.initial_by_region)
+                if (cell->material_id() == id)
+                  value = v;
+              const auto &cfe = cell->get_fe();
+              dofs.resize(cfe.n_dofs_per_cell());
+              cell->get_dof_indices(dofs);
+              for (unsigned int i = 0; i < dofs.size(); ++i)
+                if (disc.owned.is_element(dofs[i]) && done.insert(dofs[i]).second)
+                  {
+                    const unsigned int c = cfe.system_to_component_index(i).first;
+                    if (c == dim + 1 + k)
+                      solution[dofs[i]] = value;
+                    else if (c == dim)
+                      // Written, not added: mixing add and set on a Trilinos vector makes a
+                      // rank assemble (collectively) when the mode switches: a deadlock.
+                      solution[dofs[i]] =
+                        double(solution[dofs[i]]) - material.transport().R_theta_Phi * value;
+                  }
+            }
+      }
+    solution.compress(VectorOperation::insert);
+    solution_ghosted = solution;
+    // The storage terms of the new state: the step after it sees no jump.
+    commit_history();
+  }
+
+
+
+  template class MixtureProblem<2>;
+  template class MixtureProblem<3>;
+} // namespace thrombosim
