@@ -6,10 +6,12 @@
 #include <thrombosim/thrombosim.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sys/wait.h>
 #include <vector>
 
 namespace thrombosim::testing
@@ -37,6 +39,59 @@ namespace thrombosim::testing
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+  }
+
+  /**
+   * An empty folder for a test's files, under the build folder (the tests' working
+   * directory), not a shared /tmp: two build folders' suites running at once must not clobber
+   * each other's files.
+   */
+  inline std::filesystem::path
+  scratch_directory(const std::string &name)
+  {
+    const std::filesystem::path d = std::filesystem::current_path() / "test-scratch" / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+  }
+
+  /** What a run of the program gave. */
+  struct CliResult
+  {
+    int         status = 0; // exit status, or 128 + signal
+    std::string out, err;
+  };
+
+  /**
+   * Runs "thrombosim ARGS" in the shell after @p prefix (env, mpirun, timeout); its standard
+   * output and error go to stdout.txt and stderr.txt of @p dir.
+   */
+  inline CliResult
+  run_cli(const std::string &args, const std::filesystem::path &dir, const std::string &prefix = "")
+  {
+    const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+    const std::string cmd = prefix + binary() + " " + args + " > " + out + " 2> " + err;
+    const int         rc  = std::system(cmd.c_str());
+    CliResult         r;
+    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+    r.out    = std::filesystem::exists(out) ? read_text(out) : "";
+    r.err    = std::filesystem::exists(err) ? read_text(err) : "";
+    return r;
+  }
+
+  /**
+   * A command prefix that starts a child from a clean environment: this test process has
+   * initialised MPI, and its environment would make a child mpirun believe it is one of its
+   * ranks. OpenMPI refuses root unless told (CI runs as root). @p extra: more VAR=value words.
+   */
+  inline std::string
+  clean_environment(const std::string &extra = "")
+  {
+    const char *path = std::getenv("PATH");
+    return std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
+           " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+           " OMPI_MCA_rmaps_base_oversubscribe=1 " +
+           extra + (extra.empty() ? "" : " ");
   }
 
   /** The numeric rows of a CSV file written by a run ('#' lines and the header skipped). */

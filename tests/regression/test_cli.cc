@@ -15,34 +15,13 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  struct Result
-  {
-    int         status = 0;
-    std::string err;
-  };
+  using Result = thrombosim::testing::CliResult;
+  using thrombosim::testing::run_cli;
 
   fs::path
   scratch(const std::string &name)
   {
-    // Under the build folder (the tests' working directory), not a shared /tmp: two build
-    // folders' suites running at once must not clobber each other's files.
-    const fs::path d = fs::current_path() / "test-scratch" / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }
-
-  Result
-  run_cli(const std::string &args, const fs::path &dir, const std::string &prefix = "")
-  {
-    const std::string err = (dir / "stderr.txt").string();
-    const std::string cmd =
-      prefix + binary() + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " + err;
-    const int rc = std::system(cmd.c_str());
-    Result    r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.err    = read_text(err);
-    return r;
+    return thrombosim::testing::scratch_directory(name);
   }
 
   void
@@ -377,11 +356,8 @@ end
   // This test process has initialised MPI itself, and its environment would make a child
   // mpirun believe it is one of its ranks: start both runs from a clean environment.
   // OpenMPI refuses root unless told (CI runs as root).
-  const char       *path  = std::getenv("PATH");
-  const std::string clean = std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
-                            " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-                            " OMPI_MCA_rmaps_base_oversubscribe=1 ";
-  const Result one =
+  const std::string clean = thrombosim::testing::clean_environment();
+  const Result      one =
     run_cli("run " + (d / "case.prm").string() + " -o " + (d / "np1").string(), d, clean);
   ASSERT_EQ(one.status, 0) << one.err;
   const Result two = run_cli("run " + (d / "case.prm").string() + " -o " + (d / "np2").string(),
@@ -930,12 +906,9 @@ TEST(ParallelThrombus, TwoRanksGiveTheOneRankAnswer)
                             "cells=4' --set 'Mesh/Vessel/Wall axial cells=2' --set "
                             "'Time/Maximum step=172800' --set 'Output/VTU=false' --set "
                             "'Output/Probes=axis: 0 0; wall: 0.55 0; end: 0.3 1.9'";
-  const char       *path  = std::getenv("PATH");
-  const std::string clean = std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
-                            " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-                            " OMPI_MCA_rmaps_base_oversubscribe=1 ";
-  const std::string prm = source_dir() + "/examples/thrombus/thrombus.prm";
-  const Result      one = run_cli("run " + prm + " -o " + (d / "np1").string() + sets, d, clean);
+  const std::string clean = thrombosim::testing::clean_environment();
+  const std::string prm   = source_dir() + "/examples/thrombus/thrombus.prm";
+  const Result      one   = run_cli("run " + prm + " -o " + (d / "np1").string() + sets, d, clean);
   ASSERT_EQ(one.status, 0) << one.err;
   const Result two =
     run_cli("run " + prm + " -o " + (d / "np2").string() + sets, d, clean + "mpirun -np 2 ");

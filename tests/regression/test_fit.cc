@@ -28,10 +28,7 @@ namespace
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::temp_directory_path() / ("thrombosim-test-fit-" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
+    return thrombosim::testing::scratch_directory("fit-" + name);
   }
 
   /** Table 1: mu, lambda, k1_f, k2_f, k1_c, k2_c. */
@@ -377,21 +374,12 @@ namespace
       EXPECT_NE(message.find(p), std::string::npos) << "'" << p << "' not in: " << message;
   }
 
-  struct Cli
-  {
-    int         status = 0;
-    std::string out, err;
-  };
+  using Cli = thrombosim::testing::CliResult;
 
   Cli
   cli(const std::string &args, const fs::path &dir)
   {
-    const std::string cmd = thrombosim::testing::binary() + " " + args + " > " +
-                            (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1,
-            read_text((dir / "stdout.txt").string()),
-            read_text((dir / "stderr.txt").string())};
+    return thrombosim::testing::run_cli(args, dir);
   }
 } // namespace
 

@@ -87,44 +87,25 @@ subsection Checkpoint
 end
 )";
 
-  // This test process has initialised MPI, and its environment would make a child mpirun
-  // believe it is one of its ranks: every run starts from a clean environment.
+  using Result = thrombosim::testing::CliResult;
+
+  /** Runs "thrombosim ARGS" (after @p prefix: env, mpirun, timeout); logs in @p log_dir. */
+  Result
+  run(const std::string &args, const fs::path &log_dir, const std::string &prefix)
+  {
+    return thrombosim::testing::run_cli(args, log_dir, prefix);
+  }
+
   std::string
   clean_env(const std::string &extra = "")
   {
-    const char *path = std::getenv("PATH");
-    return std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
-           " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-           " OMPI_MCA_rmaps_base_oversubscribe=1 " +
-           extra + " ";
+    return thrombosim::testing::clean_environment(extra);
   }
 
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::temp_directory_path() / ("thrombosim-restart-" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }
-
-  struct Result
-  {
-    int         status = 0; // exit status, or 128 + signal
-    std::string err;
-  };
-
-  /** Runs "thrombosim ARGS" (after @p prefix: env, mpirun, timeout) in the shell. */
-  Result
-  run(const std::string &args, const fs::path &log_dir, const std::string &prefix)
-  {
-    const std::string err = (log_dir / "stderr.txt").string();
-    const std::string cmd = prefix + binary() + " " + args + " > /dev/null 2> " + err;
-    const int         rc  = std::system(cmd.c_str());
-    Result            r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-    r.err    = fs::exists(err) ? read_text(err) : "";
-    return r;
+    return thrombosim::testing::scratch_directory("restart-" + name);
   }
 
   /** Every result file of a run folder by name (not the log, the parameters, checkpoints). */

@@ -676,30 +676,11 @@ namespace
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::current_path() / "test-scratch" / ("point-" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
+    return thrombosim::testing::scratch_directory("point-" + name);
   }
 
-  struct Result
-  {
-    int         status = 0;
-    std::string out, err;
-  };
-
-  Result
-  run_cli(const std::string &args, const fs::path &dir)
-  {
-    const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-    const std::string cmd = binary() + " " + args + " > " + out + " 2> " + err;
-    const int         rc  = std::system(cmd.c_str());
-    Result            r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out    = read_text(out);
-    r.err    = read_text(err);
-    return r;
-  }
+  using Result = thrombosim::testing::CliResult;
+  using thrombosim::testing::run_cli;
 
   std::vector<std::string>
   lines(const std::string &text)
