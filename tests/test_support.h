@@ -83,15 +83,20 @@ namespace thrombosim::testing
    * A command prefix that starts a child from a clean environment: this test process has
    * initialised MPI, and its environment would make a child mpirun believe it is one of its
    * ranks. OpenMPI refuses root unless told (CI runs as root). @p extra: more VAR=value words.
+   * The sanitizers' options are kept.
    */
   inline std::string
   clean_environment(const std::string &extra = "")
   {
     const char *path = std::getenv("PATH");
-    return std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
-           " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-           " OMPI_MCA_rmaps_base_oversubscribe=1 " +
-           extra + (extra.empty() ? "" : " ");
+    std::string env  = std::string("env -i PATH=") + (path ? path : "/usr/bin:/bin") +
+                      " HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                      " OMPI_MCA_rmaps_base_oversubscribe=1 ";
+    // The sanitizer build's options (scripts/test --sanitize) reach the children too.
+    for (const char *name : {"ASAN_OPTIONS", "UBSAN_OPTIONS"})
+      if (const char *v = std::getenv(name))
+        env += std::string(name) + "='" + v + "' ";
+    return env + extra + (extra.empty() ? "" : " ");
   }
 
   /** The numeric rows of a CSV file written by a run ('#' lines and the header skipped). */

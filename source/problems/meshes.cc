@@ -28,6 +28,47 @@ namespace thrombosim
 
   namespace
   {
+    /**
+     * The counts a Gmsh file declares for its nodes and elements must be non-negative integers
+     * that the file could hold (each entry takes at least two bytes): GridIn::read_msh would
+     * otherwise try to allocate what a count like -1 (read as 2^32 - 1) says, and die of it.
+     */
+    void
+    check_gmsh_counts(const std::string &file)
+    {
+      std::ifstream in(file, std::ios::binary | std::ios::ate);
+      const auto    bytes = static_cast<long long>(in.tellg());
+      in.seekg(0);
+      std::string  line;
+      unsigned int line_no = 0;
+      while (std::getline(in, line))
+        {
+          ++line_no;
+          if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+          if (line != "$Nodes" && line != "$Elements")
+            continue;
+          const std::string section = line;
+          if (!std::getline(in, line))
+            break;
+          ++line_no;
+          // Gmsh 2: the count; Gmsh 4: blocks, count, smallest and largest tag (tags may be
+          // sparse: only their form is checked).
+          std::istringstream words(line);
+          unsigned int       k = 0;
+          for (std::string w; words >> w; ++k)
+            {
+              const bool digits = !w.empty() && w.size() <= 18 &&
+                                  w.find_first_not_of("0123456789") == std::string::npos;
+              if (!digits || (k < 2 && std::stoll(w) > bytes / 2))
+                throw InputError("Mesh/File: '" + file + "' line " + std::to_string(line_no) +
+                                 ": the " + section.substr(1) + " section declares '" + w +
+                                 "', not a count the file (" + std::to_string(bytes) +
+                                 " bytes) can hold");
+            }
+        }
+    }
+
     problems::VesselMesh
     vessel_geometry(const Parameters::Mesh &m)
     {
@@ -210,6 +251,7 @@ namespace thrombosim
         std::ifstream in(m.file);
         if (!in)
           throw InputError("Mesh/File: cannot open Gmsh file '" + m.file + "'");
+        check_gmsh_counts(m.file);
         GridIn<dim> grid_in(coarse);
         try
           {

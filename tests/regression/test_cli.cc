@@ -147,6 +147,16 @@ TEST(BadInput, MalformedMesh)
         std::string(small_case) + "subsection Mesh\n  set Type = gmsh\n  set File = " +
           (d / "bad.msh").string() + "\nend\n");
   expect_one_clear_error(run_cli("check " + (d / "case.prm").string(), d), {"bad.msh"});
+  // A count of -1 (2^32 - 1 to the reader) or one the file cannot hold is refused before
+  // the reader allocates for it (the sanitizer build died of it: found by the fuzz corpus).
+  for (const std::string count : {"-1", "99999999999"})
+    {
+      write(d / "bad.msh",
+            "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n" + count +
+              "\n1 0 0 0\n2 1 0 0\n$EndNodes\n");
+      expect_one_clear_error(run_cli("check " + (d / "case.prm").string(), d),
+                             {"bad.msh", "line 5", "Nodes", count});
+    }
 }
 
 // Requirement: a boundary condition on a boundary id the mesh does not have is named.
