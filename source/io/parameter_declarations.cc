@@ -554,13 +554,15 @@ namespace thrombosim
     declare(prm,
             "Type",
             "direct",
-            Selection("direct|mumps|klu|iterative"),
+            Selection("direct|mumps|klu|amg|iterative"),
             "direct: KLU for systems below 2000 unknowns on one rank, MUMPS otherwise; mumps: "
             "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
-            "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); iterative: GMRES with "
-            "an ILU preconditioner.");
-    declare(prm, "Tolerance", "1e-10", Double(0, 1), "Iterative: relative residual.");
-    declare(prm, "Max iterations", "2000", Integer(1, 1000000), "Iterative: iterations.");
+            "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); amg: FGMRES with a "
+            "field-split preconditioner, one algebraic multigrid V-cycle (Trilinos ML) per "
+            "field, the fluid pressure's on the SIMPLE Schur complement (doc/performance.md; "
+            "for large 3D meshes); iterative: GMRES with an ILU preconditioner.");
+    declare(prm, "Tolerance", "1e-10", Double(0, 1), "amg, iterative: relative residual.");
+    declare(prm, "Max iterations", "2000", Integer(1, 1000000), "amg, iterative: iterations.");
     leave(prm);
   }
 

@@ -40,6 +40,7 @@ namespace thrombosim
       s.method         = par.solver.type == "iterative" ? Method::iterative :
                          par.solver.type == "klu"       ? Method::klu :
                          par.solver.type == "mumps"     ? Method::mumps :
+                         par.solver.type == "amg"       ? Method::amg :
                                                           Method::direct;
       s.tolerance      = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
@@ -166,6 +167,8 @@ namespace thrombosim
         // A singular or failed factorisation: the step is cut like any other failure.
         throw PhysicsError("the linear solver failed: " + exception_summary(e.what()));
       }
+    if (linear_solver.last_iterations() > 0 && log.is_open())
+      log << "    linear solver: " << linear_solver.last_iterations() << " iterations\n";
     bcs.constraints.distribute(update);
   }
 
@@ -367,6 +370,9 @@ namespace thrombosim
     log_line("done: " + std::to_string(position.step) + " steps, " +
              std::to_string(summary.newton_iterations) + " Newton iterations, " +
              std::to_string(summary.failed_steps) + " failed steps, " +
+             (linear_solver.total_iterations() > 0 ?
+                std::to_string(linear_solver.total_iterations()) + " linear iterations, " :
+                std::string()) +
              scientific(summary.wall_seconds) + " s");
     return summary;
   }

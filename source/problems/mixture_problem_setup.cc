@@ -18,6 +18,8 @@
 #include <thrombosim/problems/meshes.h>
 #include <thrombosim/problems/mixture_problem.h>
 
+#include <array>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -94,6 +96,47 @@ namespace thrombosim
     make_mesh<dim>(par, tria);
     check_boundary_ids();
     disc.distribute(par);
+    {
+      // The fields of the unknowns, for a field-split preconditioner.
+      FieldLayout layout;
+      layout.owned          = disc.owned;
+      layout.n_fields       = disc.n_fields;
+      layout.field_of_owned = disc.field_of_owned;
+      layout.dim            = dim;
+      layout.higher_order_u = par.fe.degree_u > 1;
+      layout.component_of_owned.assign(disc.owned.n_elements(), 0);
+      std::vector<types::global_dof_index> dofs;
+      std::set<types::global_dof_index>    seen; // nodes listed, by their first component
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            dofs.resize(cell->get_fe().n_dofs_per_cell());
+            cell->get_dof_indices(dofs);
+            // The u unknowns of one node: the same shape function of the scalar element in
+            // each component.
+            std::map<unsigned int, std::array<types::global_dof_index, dim>> node;
+            for (unsigned int i = 0; i < dofs.size(); ++i)
+              {
+                const auto [c, shape] = cell->get_fe().system_to_component_index(i);
+                if (c < dim && disc.owned.is_element(dofs[i]))
+                  {
+                    layout.component_of_owned[disc.owned.index_within_set(dofs[i])] = c;
+                    node[shape][c]                                                  = dofs[i];
+                  }
+              }
+            for (const auto &[shape, d] : node)
+              if (seen.insert(d[0]).second)
+                {
+                  for (unsigned int c = 0; c < dim; ++c)
+                    layout.u_by_node.push_back(disc.owned.index_within_set(d[c]));
+                  const Point<dim> x = disc.mapping[0].transform_unit_to_real_cell(
+                    cell, cell->get_fe().base_element(0).get_unit_support_points()[shape]);
+                  for (unsigned int c = 0; c < dim; ++c)
+                    layout.u_node_points.push_back(x[c]);
+                }
+          }
+      linear_solver.set_layout(layout);
+    }
     solution.reinit(disc.owned, mpi);
     solution_ghosted.reinit(disc.owned, disc.relevant, mpi);
     set_initial_state();

@@ -4,6 +4,7 @@
  */
 
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 
@@ -33,6 +34,14 @@ namespace thrombosim
     direct_solver.reset();
     direct_problem.reset();
     direct_matrix = nullptr;
+    block_preconditioner.reset();
+  }
+
+  void
+  LinearSolver::set_layout(const FieldLayout &l)
+  {
+    layout = l;
+    block_preconditioner.reset();
   }
 
   void
@@ -40,7 +49,32 @@ namespace thrombosim
                       TrilinosWrappers::MPI::Vector        &x,
                       TrilinosWrappers::MPI::Vector        &b)
   {
-    x = 0.;
+    x        = 0.;
+    last_its = 0;
+    if (s.method == Settings::Method::amg)
+      {
+        AssertThrow(layout.n_fields > 0, ExcMessage("Linear solver amg: no field layout set"));
+        // The hierarchy is rebuilt for each matrix (each Newton iteration): the entries change.
+        block_preconditioner = std::make_unique<BlockPreconditioner>();
+        block_preconditioner->initialize(A_in, layout);
+        SolverControl control(s.max_iterations, s.tolerance * std::max(b.l2_norm(), 1e-300));
+        SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
+          control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+        try
+          {
+            fgmres.solve(A_in, x, b, *block_preconditioner);
+          }
+        catch (const SolverControl::NoConvergence &e)
+          {
+            throw PhysicsError("the linear solver (FGMRES with the field-split AMG) did not "
+                               "converge in " +
+                               std::to_string(s.max_iterations) + " iterations (residual " +
+                               std::to_string(e.last_residual) + ")");
+          }
+        last_its = control.last_step();
+        total_its += last_its;
+        return;
+      }
     if (s.method != Settings::Method::iterative)
       {
         // MUMPS or KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping
@@ -85,6 +119,8 @@ namespace thrombosim
     try
       {
         gmres.solve(A_in, x, b, ilu);
+        last_its = control.last_step();
+        total_its += last_its;
       }
     catch (const std::exception &)
       {

@@ -4,11 +4,14 @@
  * @file
  * The linear solver of the Newton steps, chosen once from Linear solver/Type: KLU through
  * Amesos (direct, on any number of ranks; the symbolic factorisation is kept, since the
- * sparsity pattern is fixed), or GMRES with ILU (iterative).
+ * sparsity pattern is fixed), FGMRES with the field-split AMG preconditioner (amg,
+ * solvers/block_preconditioner.h), or GMRES with ILU (iterative).
  */
 
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
+
+#include <thrombosim/solvers/block_preconditioner.h>
 
 #include <memory>
 
@@ -25,19 +28,21 @@ namespace thrombosim
     {
       /**
        * mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0); direct: KLU
-       * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise.
+       * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise;
+       * amg: FGMRES with one AMG per field (needs set_layout()); iterative: GMRES + ILU.
        */
       enum class Method
       {
         direct,
         mumps,
         klu,
+        amg,
         iterative
       } method = Method::direct;
       /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
       unsigned int direct_threshold = 2000;
-      double       tolerance        = 0.; // iterative: relative to |rhs|
-      unsigned int max_iterations   = 0;  // iterative
+      double       tolerance        = 0.; // amg, iterative: relative to |rhs|
+      unsigned int max_iterations   = 0;  // amg, iterative
     };
 
     explicit LinearSolver(const Settings &settings);
@@ -57,11 +62,31 @@ namespace thrombosim
     void
     release();
 
+    /** The fields of the unknowns (the amg method's blocks); call after each distribution. */
+    void
+    set_layout(const FieldLayout &layout);
+
+    /** Krylov iterations of the last solve (0 for a direct one), and of all solves so far. */
+    unsigned int
+    last_iterations() const
+    {
+      return last_its;
+    }
+    unsigned long
+    total_iterations() const
+    {
+      return total_its;
+    }
+
   private:
     const Settings s;
     /** The direct solver, its linear problem and the matrix it was set up for. */
     std::unique_ptr<Epetra_LinearProblem> direct_problem;
     std::unique_ptr<Amesos_BaseSolver>    direct_solver;
     const Epetra_CrsMatrix               *direct_matrix = nullptr;
+    FieldLayout                           layout;
+    std::unique_ptr<BlockPreconditioner>  block_preconditioner;
+    unsigned int                          last_its  = 0;
+    unsigned long                         total_its = 0;
   };
 } // namespace thrombosim

@@ -1,0 +1,114 @@
+// The linear solvers (issue 14): the field-split AMG (Linear solver/Type = amg) gives the
+// direct solver's answer on the whole thrombus model, and its Krylov iterations stay bounded
+// as the mesh is refined.
+
+#include "../test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using thrombosim::testing::read_csv_rows;
+using thrombosim::testing::read_text;
+using thrombosim::testing::run_cli;
+using thrombosim::testing::scratch_directory;
+using thrombosim::testing::source_dir;
+
+namespace
+{
+  /** The largest difference between two runs' table, relative to each column's largest value. */
+  double
+  table_difference(const std::string &a, const std::string &b)
+  {
+    const auto ra = read_csv_rows(a), rb = read_csv_rows(b);
+    EXPECT_EQ(ra.size(), rb.size()) << a;
+    double worst = 0.;
+    for (std::size_t j = 0; !ra.empty() && j < ra[0].size(); ++j)
+      {
+        double scale = 0.;
+        for (const auto &r : rb)
+          scale = std::max(scale, std::abs(r[j]));
+        if (scale == 0.)
+          continue;
+        for (std::size_t i = 0; i < std::min(ra.size(), rb.size()); ++i)
+          worst = std::max(worst, std::abs(ra[i][j] - rb[i][j]) / scale);
+      }
+    return worst;
+  }
+
+  /** Linear iterations per linear solve (per Newton iteration) of a run, from its log. */
+  double
+  iterations_per_solve(const fs::path &dir)
+  {
+    const std::string log = read_text((dir / "log.txt").string());
+    std::smatch       m;
+    EXPECT_TRUE(std::regex_search(
+      log,
+      m,
+      std::regex("done: \\d+ steps, (\\d+) Newton iterations, \\d+ failed steps, (\\d+) "
+                 "linear iterations")))
+      << log.substr(log.size() > 400 ? log.size() - 400 : 0);
+    return m.size() < 3 ? 0. : std::stod(m[2]) / std::stod(m[1]);
+  }
+} // namespace
+
+// Requirement: the iterative solver changes how the Newton steps are solved, not what is
+// solved. The 3D quarter thrombus on its coarsest mesh to day 8 (the wall's three-field
+// element, p-tilde absent from the wall, plasmin and fibroblasts, fibre generations): every
+// probe and amount with FGMRES + field-split AMG (each solve to 1e-10 relative residual)
+// equals KLU's to 1e-10 of each column's largest value (measured 1.5e-13: Newton's last
+// iterations are quadratic, so the linear tolerance barely reaches the result).
+TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
+{
+  const fs::path    d    = scratch_directory("solvers-amg");
+  const std::string prm  = source_dir() + "/examples/thrombus/thrombus_3d.prm";
+  const std::string sets = " --set 'Mesh/Vessel/Thrombus radial cells=2'"
+                           " --set 'Mesh/Vessel/Wall radial cells=1'"
+                           " --set 'Mesh/Vessel/Thrombus axial cells=4'"
+                           " --set 'Mesh/Vessel/Wall axial cells=2'"
+                           " --set 'Time/End time=691200' --set Output/VTU=false";
+  for (const std::string type : {"klu", "amg"})
+    {
+      const auto r = run_cli("run " + prm + " -o " + (d / type).string() + sets +
+                               " --set 'Linear solver/Type=" + type + "'",
+                             d);
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  EXPECT_GT(iterations_per_solve(d / "amg"), 0.);
+  for (const std::string table : {"probes.csv", "amounts.csv"})
+    EXPECT_LT(table_difference((d / "amg" / table).string(), (d / "klu" / table).string()), 1e-10)
+      << table;
+}
+
+// Requirement: iteration counts stay bounded under mesh refinement. 3D consolidation
+// (examples/terzaghi, Q2/Q1, one 10 s step: three Newton solves) at 10k and 42k unknowns:
+// FGMRES iterations per solve to 1e-10 grow by less than 20 % (measured 18.0 and 18.7 with the
+// displacement AMG's aggregation threshold 0.02; with ML's default 1e-4 they grew by 31 %
+// from 10k to 70k unknowns).
+TEST(LinearSolvers, FieldSplitAmgIterationsStayBoundedUnderRefinement)
+{
+  const fs::path      d = scratch_directory("solvers-refinement");
+  std::vector<double> per_solve;
+  for (const std::string mesh : {"3, 3, 32", "5, 5, 54"})
+    {
+      const fs::path out = d / ("mesh-" + std::to_string(per_solve.size()));
+      const auto     r   = run_cli(
+        "run " + source_dir() + "/examples/terzaghi/terzaghi.prm -o " + out.string() +
+          " --set 'Mesh/Box subdivisions=" + mesh +
+          "' --set 'Time/End time=10' --set 'Time/Initial step=10' --set 'Time/Must points='"
+                " --set Output/Probes= --set Output/VTU=false --set 'Linear solver/Type=amg'",
+        d);
+      ASSERT_EQ(r.status, 0) << r.err;
+      per_solve.push_back(iterations_per_solve(out));
+      std::cout << "  mesh " << mesh << ": " << per_solve.back() << " iterations per solve"
+                << std::endl;
+    }
+  EXPECT_GT(per_solve[0], 1.);
+  EXPECT_LT(per_solve[1], 1.2 * per_solve[0]);
+}
