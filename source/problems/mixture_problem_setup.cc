@@ -104,7 +104,6 @@ namespace thrombosim
       layout.field_of_owned = disc.field_of_owned;
       layout.dim            = dim;
       layout.higher_order_u = par.fe.degree_u > 1;
-      layout.component_of_owned.assign(disc.owned.n_elements(), 0);
       std::vector<types::global_dof_index> dofs;
       std::set<types::global_dof_index>    seen; // nodes listed, by their first component
       for (const auto &cell : disc.dof_handler.active_cell_iterators())
@@ -119,10 +118,7 @@ namespace thrombosim
               {
                 const auto [c, shape] = cell->get_fe().system_to_component_index(i);
                 if (c < dim && disc.owned.is_element(dofs[i]))
-                  {
-                    layout.component_of_owned[disc.owned.index_within_set(dofs[i])] = c;
-                    node[shape][c]                                                  = dofs[i];
-                  }
+                  node[shape][c] = dofs[i];
               }
             for (const auto &[shape, d] : node)
               if (seen.insert(d[0]).second)

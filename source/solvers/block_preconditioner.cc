@@ -122,8 +122,17 @@ namespace thrombosim
       {
         auto b   = std::make_unique<Block>();
         b->field = f;
-        if (f == 0 && !layout.u_by_node.empty())
-          b->local.assign(layout.u_by_node.begin(), layout.u_by_node.end());
+        if (f == 0)
+          {
+            // Every displacement unknown in a node of dim, each node with its coordinates.
+            AssertThrow(layout.u_by_node.size() ==
+                            std::size_t(std::count(layout.field_of_owned.begin(),
+                                                   layout.field_of_owned.end(),
+                                                   0)) &&
+                          layout.u_node_points.size() == layout.u_by_node.size(),
+                        ExcMessage("the field layout does not list the displacements by node"));
+            b->local.assign(layout.u_by_node.begin(), layout.u_by_node.end());
+          }
         else
           for (unsigned int i = 0; i < layout.field_of_owned.size(); ++i)
             if (layout.field_of_owned[i] == f)
@@ -149,14 +158,14 @@ namespace thrombosim
         if (f == 1 && of_field[0] != nullptr)
           {
             // SIMPLE: S = A_pp - A_pu diag(A_uu)^-1 A_up.
-            const Block &u    = *of_field[0];
-            const auto   A_uu = extract(A, layout.field_of_owned, col_fields, 0, 0, *u.map, *u.map);
+            // (u's block is set up already: its matrix is sign * A_uu.)
+            const Block &u  = *of_field[0];
             auto       A_up = extract(A, layout.field_of_owned, col_fields, 0, 1, *u.map, *b->map);
             const auto A_pu = extract(A, layout.field_of_owned, col_fields, 1, 0, *b->map, *u.map);
             Epetra_Vector d(*u.map);
-            A_uu->ExtractDiagonalCopy(d);
+            u.matrix->ExtractDiagonalCopy(d);
             for (int i = 0; i < d.MyLength(); ++i)
-              d[i] = d[i] != 0. ? 1. / d[i] : 0.;
+              d[i] = d[i] != 0. ? u.sign / d[i] : 0.;
             A_up->LeftScale(d);
             Epetra_CrsMatrix C(Copy, *b->map, 0);
             int ierr = EpetraExt::MatrixMatrix::Multiply(*A_pu, false, *A_up, false, C);
@@ -186,10 +195,9 @@ namespace thrombosim
             // rotations are added to ML's list below.
             data.constant_modes.assign(layout.dim, std::vector<bool>(b->local.size(), false));
             for (unsigned int k = 0; k < b->local.size(); ++k)
-              data.constant_modes[layout.component_of_owned[b->local[k]]][k] = true;
+              data.constant_modes[k % layout.dim][k] = true; // node by node
           }
-        // (dim coordinates and dim unknowns per node)
-        if (f != 0 || layout.u_node_points.size() != b->local.size())
+        if (f != 0)
           {
             b->amg.initialize(*b->matrix, data);
             continue;

@@ -28,9 +28,8 @@ namespace thrombosim
   struct FieldLayout
   {
     dealii::IndexSet           owned;
-    unsigned int               n_fields = 0;       // u, p-tilde, each solute
-    std::vector<unsigned char> field_of_owned;     // per owned unknown, in owned order
-    std::vector<unsigned char> component_of_owned; // displacement component (u's only)
+    unsigned int               n_fields = 0;   // u, p-tilde, each solute
+    std::vector<unsigned char> field_of_owned; // per owned unknown, in owned order
     /**
      * The owned displacement unknowns (positions in the owned ones) node by node, the dim
      * components of a node in a row: ML's aggregation takes dim consecutive rows as a node.
