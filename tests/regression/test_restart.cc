@@ -27,65 +27,8 @@ namespace
 {
   // The thrombus material with lysis and collagen deposition, deformation, flow and a solute
   // on 12 cells: about 20 steps, each step changes every part of the state.
-  const char *thrombus_case = R"(
-subsection Mesh
-  set Type = box
-  set Box size = 1, 1, 1
-  set Box subdivisions = 2, 2, 3
-  set Region boxes = 1: 0 1 0.5 1 0 1
-  set Solid regions = 1
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.5
-    set lambda = 0.3
-  end
-  subsection Permeability
-    set p0 = 1e-3
-    set p1 = 2e-3
-  end
-end
-subsection Time
-  set End time = 30
-  set Initial step = 1
-  set Maximum step = 2
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 10 1
-end
-subsection Solutes
-  set Names = pl
-  subsection pl
-    set d0 = 1e-3
-    set d1 = 1e-3
-    set Initial concentration = 1e-3
-  end
-end
-subsection Boundary conditions
-  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x 0.1 ramp
-  set Pressure = 5 0.01 ramp
-  set Fluid pressure = 5 0; 3 0
-  set Concentration = 5 pl 2.5e-3
-end
-subsection Thrombus
-  set Fibres = true
-  set Plasmin solute = pl
-  set Fibroblast concentration = 1e-3
-  subsection Fibrin
-    set Rate constant = 20
-  end
-  subsection Collagen
-    set Rate constant = 0.1
-  end
-end
-subsection Output
-  set Probes = a: 0.3 0.4 0.9; b: 0.9 0.1 0.2
-  set Boundary reports = 1, 4, 5
-end
-subsection Checkpoint
-  set Every steps = 3
-end
-)";
+  const std::string thrombus_case = thrombosim::testing::deposition_box_case(30, 1, 2) +
+                                    "subsection Checkpoint\n  set Every steps = 3\nend\n";
 
   using Result = thrombosim::testing::CliResult;
 
