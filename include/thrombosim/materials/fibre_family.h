@@ -45,6 +45,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace thrombosim::materials
@@ -255,10 +256,22 @@ namespace thrombosim::materials
         return f;
       const Number y = x - 1.;
       const Number s = prm.k2 * y * y;
-      const Number e = std::exp(s);
-      f.W            = (0.25 * prm.k1) * y * y * internal::exprel(s);
-      f.dW           = (0.5 * prm.k1) * y * e;
-      f.d2W          = (0.5 * prm.k1) * e * (1. + 2. * s);
+      Number       e;
+      if constexpr (std::is_same_v<Number, double>)
+        {
+          // One transcendental per generation (this is the innermost loop of the assembly):
+          // expm1 is accurate near 0, so e^s - 1 needs neither a series nor a second exp.
+          const double em1 = std::expm1(s);
+          e                = 1. + em1;
+          f.W              = (0.25 * prm.k1) * y * y * (s != 0. ? em1 / s : 1.);
+        }
+      else
+        {
+          e   = std::exp(s);
+          f.W = (0.25 * prm.k1) * y * y * internal::exprel(s);
+        }
+      f.dW  = (0.5 * prm.k1) * y * e;
+      f.d2W = (0.5 * prm.k1) * e * (1. + 2. * s);
       return f;
     }
 
