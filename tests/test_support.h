@@ -102,7 +102,8 @@ namespace thrombosim::testing
   /**
    * A case of the whole thrombus material on 12 cells of a unit box, the upper half a
    * solid-only region: a solute, deformation, flow, fast lysis and deposition, two probes and
-   * three boundary reports (the parallel and restart tests' case). Time in s.
+   * three boundary reports (the parallel and restart tests' case), the reactions integrated by
+   * the trapezoidal rule. Time in s.
    */
   inline std::string
   deposition_box_case(const int end_time, const int initial_step, const int max_step)
@@ -154,6 +155,8 @@ subsection Thrombus
   set Fibres = true
   set Plasmin solute = pl
   set Fibroblast concentration = 1e-3
+  # the rates at t_n are history: a restart must carry them (checkpoint format 2)
+  set Reaction integration = trapezoidal
   subsection Fibrin
     set Rate constant = 20
   end

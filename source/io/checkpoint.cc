@@ -98,14 +98,15 @@ namespace thrombosim::materials
   void
   serialize(Archive &ar, thrombosim::materials::ReactiveFibreHistory &h, const unsigned int)
   {
-    ar &h.fibrin &h.collagen &h.phi_s;
+    ar &h.fibrin &h.collagen &h.phi_s &h.fibrin_rate &h.collagen_rate;
   }
 
   template <class Archive>
   void
   serialize(Archive &ar, thrombosim::materials::ReactiveFibreTrial &t, const unsigned int)
   {
-    ar &t.IV &t.fibrin_factor &t.collagen_deposited &t.rho_f &t.rho_c &t.phi_s &t.valid;
+    ar &t.IV &t.fibrin_factor &t.collagen_deposited &t.rho_f &t.rho_c &t.fibrin_rate &t
+      .collagen_rate &t.phi_s &t.valid;
   }
 } // namespace thrombosim::materials
 
@@ -116,7 +117,7 @@ namespace thrombosim
   namespace
   {
     /** Raised when the layout of the payload changes; older checkpoints are then refused. */
-    constexpr unsigned int format_version = 1;
+    constexpr unsigned int format_version = 2; // 2: the rate coefficients at t_n
     const std::string      magic          = "thrombosim checkpoint";
 
     std::uint64_t

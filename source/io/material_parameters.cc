@@ -36,6 +36,7 @@ namespace thrombosim
     r.rho_T_c                 = t.collagen.true_density;
     r.phi_s0                  = p.material.phi_s0;
     r.rho_c_initial           = t.collagen_initial_density;
+    r.theta                   = t.trapezoidal_reactions ? 0.5 : 1.;
     return r;
   }
 

@@ -320,6 +320,16 @@ namespace thrombosim
             "tolerance of the newest stored one of its direction is merged into it (stress "
             "change ~13 tol^2); 0 keeps every generation. Not in the paper (it stored every "
             "step).");
+    declare(
+      prm,
+      "Reaction integration",
+      "end of step",
+      Selection("end of step|trapezoidal"),
+      "How a step integrates the fibrin and collagen ODEs (exactly, for frozen coefficients): "
+      "end of step = with IV, J, phi_s and c at the end of the step (MODEL.md section 4; "
+      "first order in the step when they change, as when the fibroblast front arrives); "
+      "trapezoidal = with the mean of the coefficients at the two ends of the step (second "
+      "order; the t_n coefficients are kept per direction in the history). Not in the paper.");
     declare(prm,
             "Reactions start",
             "0",

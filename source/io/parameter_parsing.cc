@@ -206,6 +206,7 @@ namespace thrombosim
     t.fibres                   = prm.get_bool("Fibres");
     t.tension_only             = prm.get_bool("Tension only");
     t.merge_tolerance          = prm.get_double("Generation merge tolerance");
+    t.trapezoidal_reactions    = prm.get("Reaction integration") == "trapezoidal";
     t.reactions_start          = prm.get_double("Reactions start");
     t.plasmin_solute           = trim(prm.get("Plasmin solute"));
     t.fibroblast_solute        = trim(prm.get("Fibroblast solute"));

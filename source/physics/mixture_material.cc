@@ -90,7 +90,12 @@ namespace thrombosim::physics
       {
         h.fibres      = std::make_unique<materials::ReactiveFibrePointState>();
         h.fibre_cache = std::make_unique<FibreCache>();
-        fibre_matrix->initialize(*h.fibres);
+        const auto c0_of = [&](const int index, const double constant) {
+          return index < 0 ? constant : c0[index];
+        };
+        fibre_matrix->initialize(*h.fibres,
+                                 c0_of(s.plasmin_index, s.plasmin_concentration),
+                                 c0_of(s.fibroblast_index, s.fibroblast_concentration));
       }
     h.J_n     = 1.;
     h.phi_s   = s.phi_s0;

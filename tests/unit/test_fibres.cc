@@ -757,22 +757,25 @@ namespace
 // stretch, end-of-step masses, the new generation's IV_g and the implicit phi_s) and dS/dc,
 // dphi_s/dC, dphi_s/dc equal Sacado AD (to 1e-12, round-off of an exact method; 1e-10 for
 // dphi, a difference of nearly equal terms) and central differences (1e-6), for gamma = 0, 1,
-// 2, at the default rho_T and at a small rho_T that makes the phi_s coupling strong.
+// 2, at the default rho_T and at a small rho_T that makes the phi_s coupling strong, with the
+// end-of-step rates and with the trapezoidal rule (theta = 1/2, the t_n rates nonzero).
 TEST(Kinetics, ReactiveTangentAgainstSacadoAndFiniteDifferences)
 {
   for (const unsigned int gamma : {0u, 1u, 2u})
     for (const double rho_T : {1350., 8.})
-      {
-        ReactiveFibreParameters prm;
-        prm.fibrin_kinetics.gamma    = gamma;
-        prm.collagen_kinetics.gamma  = gamma;
-        prm.rho_T_f                  = rho_T;
-        prm.rho_T_c                  = rho_T;
-        prm.collagen.merge_tolerance = 0.;
-        check_reactive_tangent(prm,
-                               "gamma " + std::to_string(gamma) + ", rho_T " +
-                                 std::to_string(rho_T));
-      }
+      for (const double theta : {1., 0.5})
+        {
+          ReactiveFibreParameters prm;
+          prm.fibrin_kinetics.gamma    = gamma;
+          prm.collagen_kinetics.gamma  = gamma;
+          prm.rho_T_f                  = rho_T;
+          prm.rho_T_c                  = rho_T;
+          prm.collagen.merge_tolerance = 0.;
+          prm.theta                    = theta;
+          check_reactive_tangent(prm,
+                                 "gamma " + std::to_string(gamma) + ", rho_T " +
+                                   std::to_string(rho_T) + ", theta " + std::to_string(theta));
+        }
 }
 
 
@@ -902,6 +905,79 @@ TEST(Kinetics, CollagenExactWithoutVolumeEffect)
         EXPECT_LT(max_err, 1e-10) << "gamma " << gamma << ", " << n_steps << " steps";
         EXPECT_EQ(state.old.phi_s, 0.2);
       }
+}
+
+
+
+// Requirement: the trapezoidal rule (theta = 1/2) integrates a rate coefficient that is linear
+// in time exactly, whatever the step: at fixed F, volume effect off, c_pl and c_fb rising
+// linearly from their initial values (set in initialize()), rho^f = rho0 exp(-int k) and
+// rho^c = rho0 (1 - exp(-int a)) per direction to 1e-10 relative in 1, 7 and 100 steps. The
+// end-of-step rule (theta = 1) is first order there: its error on 7 steps exceeds 1 % (so the
+// test can tell the two apart) and halves with the step (ratio within 1.8-2.2, 20 vs 40 steps).
+TEST(Kinetics, TrapezoidalExactForLinearCoefficients)
+{
+  const Tensor<2, 3>          F = make_F({{1.2, 0.05, 0., 0., 0.9, 0.1, 0., 0., 1.05}});
+  const SymmetricTensor<2, 3> C = right_cauchy_green(F);
+  const double                J = dealii::determinant(F);
+  const double                c_pl0 = 1e-3, c_pl1 = 2e-3, c_fb0 = 0., c_fb1 = 1e-8;
+  auto run = [&](const double theta, const unsigned int gamma, const unsigned int n_steps) {
+    ReactiveFibreParameters prm;
+    prm.fibrin_kinetics.gamma   = gamma;
+    prm.collagen_kinetics.gamma = gamma;
+    prm.rho_T_f = prm.rho_T_c = std::numeric_limits<double>::infinity();
+    prm.theta                 = theta;
+    const ReactiveFibreMatrix matrix(prm);
+    ReactiveFibrePointState   state;
+    // initialize() gives the rates of the reference configuration (IV = 1, J = 1) ...
+    matrix.initialize(state, c_pl0, 2. * c_fb1);
+    EXPECT_DOUBLE_EQ(state.old.fibrin_rate[3], 2e-4 * c_pl0);
+    EXPECT_DOUBLE_EQ(state.old.collagen_rate[3], 0.8 * 285. * 5. * 2. * c_fb1 / 2.);
+    // ... and an evaluation at dt = 0 (a load stage before day 0) those of its state
+    const double T = 2. * collagen_time_scale(prm.collagen_kinetics, 2., 0.2, c_fb1);
+    {
+      StressResponse<double>   r;
+      ReactionResponse<double> out;
+      matrix.evaluate(C, c_pl0, c_fb0, 0., state.old, r, out, &state.trial);
+      matrix.commit(state);
+    }
+    for (unsigned int s = 1; s <= n_steps; ++s)
+      {
+        const double             t = T * s / n_steps;
+        StressResponse<double>   r;
+        ReactionResponse<double> out;
+        matrix.evaluate(C,
+                        c_pl0 + (c_pl1 - c_pl0) * t / T,
+                        c_fb0 + (c_fb1 - c_fb0) * t / T,
+                        T / n_steps,
+                        state.old,
+                        r,
+                        out,
+                        &state.trial);
+        matrix.commit(state);
+      }
+    double err = 0.;
+    for (unsigned int b = 0; b < n_microsphere_directions; ++b)
+      {
+        const double IVg  = std::pow(internal::contract(C, microsphere_rule().M[b]), gamma);
+        const double kint = 2e-4 * IVg * 0.5 * (c_pl0 + c_pl1) * T;
+        const double aint = (J - 0.2) * 285. * 5. * IVg * 0.5 * (c_fb0 + c_fb1) * T / 2.;
+        const double rf = 2. * std::exp(-kint), rc = 2. * (1. - std::exp(-aint));
+        err = std::max({err,
+                        std::abs(state.old.fibrin.rho[b] - rf) / rf,
+                        std::abs(state.old.collagen.rho[b] - rc) / rc});
+      }
+    return err;
+  };
+  for (const unsigned int gamma : {0u, 1u, 2u})
+    {
+      for (const unsigned int n_steps : {1u, 7u, 100u})
+        EXPECT_LT(run(0.5, gamma, n_steps), 1e-10) << "gamma " << gamma << ", " << n_steps;
+      EXPECT_GT(run(1., gamma, 7), 1e-2) << "gamma " << gamma;
+      const double ratio = run(1., gamma, 20) / run(1., gamma, 40);
+      EXPECT_GT(ratio, 1.8) << "gamma " << gamma;
+      EXPECT_LT(ratio, 2.2) << "gamma " << gamma;
+    }
 }
 
 

@@ -157,11 +157,12 @@ namespace thrombosim
      */
     struct Thrombus
     {
-      bool        fibres          = false;
-      bool        tension_only    = true;
-      double      merge_tolerance = 1e-3;
-      double      reactions_start = 0.; // s; reactions off before
-      std::string plasmin_solute;       // a name of Solutes/Names, or empty
+      bool        fibres                = false;
+      bool        tension_only          = true;
+      double      merge_tolerance       = 1e-3;
+      bool        trapezoidal_reactions = false; // Reaction integration
+      double      reactions_start       = 0.;    // s; reactions off before
+      std::string plasmin_solute;                // a name of Solutes/Names, or empty
       std::string fibroblast_solute;
       double      plasmin_concentration    = 0.; // used without a plasmin solute
       double      fibroblast_concentration = 0.;

@@ -15,6 +15,15 @@
  *   rho^c_{n+1} = rho0^c - (rho0^c - rho^c_n) exp(-a dt),
  *   a = (J - phi_s) M^c k0^c IV^gamma c^fb / rho0^c.
  *
+ * That is the default (theta = 1). With 0 <= theta < 1 the coefficient of each ODE is the
+ * weighted mean theta k_{n+1} + (1 - theta) k_n of its values at the two ends of the step
+ * (theta = 1/2: the trapezoidal rule, `Thrombus/Reaction integration = trapezoidal`), k_n the
+ * coefficient of the converged state at t_n (stored in the history). The update stays the exact
+ * solution of the linear ODE, now for a coefficient linear in time: second order when the
+ * coefficient varies within the step (a fibroblast front arriving), exact for any step when it
+ * varies linearly, the same as theta = 1 when it does not vary. The derivatives with respect to
+ * the end-of-step state are those of theta = 1 times theta.
+ *
  * Concentrations enter the rates as max(c, 0): slightly negative nodal values from the
  * transport solve must not reverse a reaction.
  */
@@ -63,6 +72,27 @@ namespace thrombosim::materials
     return rho0 / ((1. - phi_s0) * k.M * k.k0 * c_fb);
   }
 
+  /** The fibrin ODE's coefficient k0^f IV^gamma max(c_pl, 0) (1/s) at one state. */
+  inline double
+  fibrin_rate_coefficient(const FibrinKinetics &k, const double IV, const double c_pl)
+  {
+    return k.k0 * internal::ipow(IV, k.gamma) * std::max(c_pl, 0.);
+  }
+
+  /**
+   * The collagen ODE's coefficient a = pore M^c k0^c IV^gamma max(c_fb, 0) / rho0 (1/s) at one
+   * state, pore = J - phi_r^s.
+   */
+  inline double
+  collagen_rate_coefficient(const CollagenKinetics &k,
+                            const double            rho0,
+                            const double            pore,
+                            const double            IV,
+                            const double            c_fb)
+  {
+    return pore * k.M * k.k0 / rho0 * internal::ipow(IV, k.gamma) * std::max(c_fb, 0.);
+  }
+
   /** One step of fibrin degradation in one direction: rho_{n+1} = factor rho_n. */
   template <typename Number>
   struct FibrinStep
@@ -72,24 +102,30 @@ namespace thrombosim::materials
     Number dfactor_dc_pl = Number(0.);
   };
 
-  /** factor = exp(-k0 IV^gamma max(c_pl, 0) dt) and its partial derivatives. */
+  /**
+   * factor = exp(-(theta k0 IV^gamma max(c_pl, 0) + (1 - theta) k_n) dt) and its partial
+   * derivatives; @p k_n is fibrin_rate_coefficient() at t_n (unused when theta = 1).
+   */
   template <typename Number>
   FibrinStep<Number>
   fibrin_degradation_step(const FibrinKinetics &k,
                           const Number         &IV,
                           const Number         &c_pl,
-                          const double          dt)
+                          const double          dt,
+                          const double          theta = 1.,
+                          const double          k_n   = 0.)
   {
     const bool   active = internal::scalar_value(c_pl) > 0.;
     const Number c      = active ? c_pl : Number(0.);
     const Number IVg    = internal::ipow(IV, k.gamma);
     const Number dIVg =
       (k.gamma == 0) ? Number(0.) : Number(double(k.gamma) * internal::ipow(IV, k.gamma - 1));
+    const double tk = theta * k.k0 * dt;
 
     FibrinStep<Number> s;
-    s.factor        = std::exp(-k.k0 * dt * IVg * c);
-    s.dfactor_dIV   = -k.k0 * dt * s.factor * dIVg * c;
-    s.dfactor_dc_pl = active ? Number(-k.k0 * dt * s.factor * IVg) : Number(0.);
+    s.factor        = std::exp(-tk * IVg * c - (1. - theta) * k_n * dt);
+    s.dfactor_dIV   = -tk * s.factor * dIVg * c;
+    s.dfactor_dc_pl = active ? Number(-tk * s.factor * IVg) : Number(0.);
     return s;
   }
 
@@ -108,8 +144,10 @@ namespace thrombosim::materials
   };
 
   /**
-   * rho_{n+1} = rho0 - (rho0 - rho_n) exp(-a dt), a = (J - phi_s) M k0 IV^gamma max(c_fb, 0)
-   * / rho0, and its partial derivatives at fixed rho_n. @p rho0 is the family's rho_0^c.
+   * rho_{n+1} = rho0 - (rho0 - rho_n) exp(-(theta a + (1 - theta) a_n) dt),
+   * a = (J - phi_s) M k0 IV^gamma max(c_fb, 0) / rho0, and its partial derivatives at fixed
+   * rho_n. @p rho0 is the family's rho_0^c, @p a_n collagen_rate_coefficient() at t_n (unused
+   * when theta = 1).
    */
   template <typename Number>
   CollagenStep<Number>
@@ -120,16 +158,18 @@ namespace thrombosim::materials
                            const Number           &J,
                            const Number           &phi_s,
                            const Number           &c_fb,
-                           const double            dt)
+                           const double            dt,
+                           const double            theta = 1.,
+                           const double            a_n   = 0.)
   {
     const bool   active = internal::scalar_value(c_fb) > 0.;
     const Number c      = active ? c_fb : Number(0.);
-    const double B      = k.M * k.k0 / rho0;
+    const double B      = theta * k.M * k.k0 / rho0;
     const Number IVg    = internal::ipow(IV, k.gamma);
     const Number dIVg =
       (k.gamma == 0) ? Number(0.) : Number(double(k.gamma) * internal::ipow(IV, k.gamma - 1));
     const Number pore = J - phi_s;
-    const Number x    = (B * dt) * pore * IVg * c; // a dt
+    const Number x    = (B * dt) * pore * IVg * c + (1. - theta) * a_n * dt; // mean a dt
     const double gap  = rho0 - rho_n;
     // dt drho/da = gap dt exp(-a dt)
     const Number drho_da = (gap * dt) * std::exp(-x);

@@ -17,6 +17,9 @@
  *   rho^c_{n+1} = rho0^c - (rho0^c - rho^c_n) exp(-a dt),
  *   a = (J - phi_s) M^c k0^c IV^gamma c^fb / rho0^c.
  *
+ * (Or, with ReactiveFibreParameters::theta < 1, each coefficient the weighted mean of its
+ * values at t_{n+1} and at t_n: rate_laws.h. The t_n values are kept in the history.)
+ *
  * The referential solid volume fraction phi_s = phi_s0 + sum_xi (rho^xi - rho^xi(0)) / rho_T^xi
  * (rho^xi = sum_beta w^beta rho^{xi,beta}) is written incrementally,
  *
@@ -64,6 +67,11 @@ namespace thrombosim::materials
      * i.e. in its natural state (IVbar = 1) in the reference configuration. 0: none.
      */
     double rho_c_initial = 0.;
+    /**
+     * Weight of the end-of-step rate coefficients in a step (rate_laws.h): 1 = all at the
+     * end (MODEL.md section 4, first order when they vary), 1/2 = the trapezoidal rule.
+     */
+    double theta = 1.;
   };
 
   /** The committed state at t_n of one quadrature point: both histories and phi_r^s. */
@@ -73,6 +81,9 @@ namespace thrombosim::materials
     FibreFamilyHistory collagen;
     /** Referential solid volume fraction phi_r^s at t_n. */
     double phi_s = 0.;
+    /** The rate coefficients at t_n per direction (rate_laws.h), for theta < 1 (1/s). */
+    std::array<double, n_microsphere_directions> fibrin_rate{};
+    std::array<double, n_microsphere_directions> collagen_rate{};
 
     HistoryMemory
     memory() const
@@ -95,6 +106,8 @@ namespace thrombosim::materials
     std::array<double, n_microsphere_directions> collagen_deposited{};
     std::array<double, n_microsphere_directions> rho_f{};
     std::array<double, n_microsphere_directions> rho_c{};
+    std::array<double, n_microsphere_directions> fibrin_rate{};
+    std::array<double, n_microsphere_directions> collagen_rate{};
     double                                       phi_s = 0.;
     bool                                         valid = false;
   };
@@ -180,21 +193,26 @@ namespace thrombosim::materials
     {
       if (!(prm.rho_T_f > 0. && prm.rho_T_c > 0. && prm.phi_s0 >= 0. && prm.phi_s0 < 1. &&
             prm.fibrin_kinetics.k0 >= 0. && prm.collagen_kinetics.k0 >= 0. &&
-            prm.collagen_kinetics.M > 0.))
+            prm.collagen_kinetics.M > 0. && prm.theta >= 0. && prm.theta <= 1.))
         {
           std::ostringstream msg;
           msg << "Reactive fibre parameters out of range (rho_T^f = " << prm.rho_T_f
               << ", rho_T^c = " << prm.rho_T_c << " ug/mm^3, phi_s0 = " << prm.phi_s0
               << ", k0^f = " << prm.fibrin_kinetics.k0 << ", k0^c = " << prm.collagen_kinetics.k0
-              << ", M^c = " << prm.collagen_kinetics.M
-              << "): allowed are rho_T > 0 (inf allowed), 0 <= phi_s0 < 1, k0 >= 0, M > 0.";
+              << ", M^c = " << prm.collagen_kinetics.M << ", theta = " << prm.theta
+              << "): allowed are rho_T > 0 (inf allowed), 0 <= phi_s0 < 1, k0 >= 0, M > 0, "
+                 "0 <= theta <= 1.";
           throw InputError(msg.str());
         }
     }
 
-    /** Initial state: isotropic fibrin rho_0^f with IV_g = 1, the initial collagen, phi_s0. */
+    /**
+     * Initial state: isotropic fibrin rho_0^f with IV_g = 1, the initial collagen, phi_s0, and
+     * the rate coefficients of the reference configuration (C = I) at the initial
+     * concentrations @p c_pl and @p c_fb (the first step's t_n values when theta < 1).
+     */
     void
-    initialize(ReactiveFibrePointState &state) const
+    initialize(ReactiveFibrePointState &state, const double c_pl = 0., const double c_fb = 0.) const
     {
       state.old.fibrin.initialize_isotropic(prm.fibrin.rho0, 1.);
       if (prm.rho_c_initial > 0.)
@@ -206,7 +224,10 @@ namespace thrombosim::materials
             list.clear();
           state.old.collagen.rho.fill(0.);
         }
-      state.old.phi_s   = prm.phi_s0;
+      state.old.phi_s = prm.phi_s0;
+      state.old.fibrin_rate.fill(fibrin_rate_coefficient(prm.fibrin_kinetics, 1., c_pl));
+      state.old.collagen_rate.fill(collagen_rate_coefficient(
+        prm.collagen_kinetics, prm.collagen.rho0, 1. - prm.phi_s0, 1., c_fb));
       state.trial       = ReactiveFibreTrial();
       state.trial.phi_s = prm.phi_s0;
     }
@@ -242,8 +263,10 @@ namespace thrombosim::materials
                                      state.trial.IV[b],
                                      prm.collagen.merge_tolerance);
         }
-      state.old.phi_s   = state.trial.phi_s;
-      state.trial.valid = false;
+      state.old.phi_s         = state.trial.phi_s;
+      state.old.fibrin_rate   = state.trial.fibrin_rate;
+      state.old.collagen_rate = state.trial.collagen_rate;
+      state.trial.valid       = false;
     }
 
     const ReactiveFibreParameters &
@@ -265,8 +288,9 @@ namespace thrombosim::materials
     }
 
     /**
-     * The local solve g(phi) = 0 in doubles (see file doc), with a_beta = (J - phi) A_beta.
-     * Exposed for tests.
+     * The local solve g(phi) = 0 in doubles (see file doc), with a_beta dt = (J - phi) A_beta
+     * dt + x0_beta (x0: the part of a step's exponent fixed at t_n; none if null). Exposed for
+     * tests.
      */
     double
     solve_phi_s(const double                                        phi_n,
@@ -274,7 +298,8 @@ namespace thrombosim::materials
                 const std::array<double, n_microsphere_directions> &A,
                 const std::array<double, n_microsphere_directions> &gap,
                 const double                                        J,
-                const double                                        dt) const
+                const double                                        dt,
+                const std::array<double, n_microsphere_directions> *x0 = nullptr) const
     {
       const double inv_rho_T = 1. / prm.rho_T_c;
       double       phi       = phi_n + fibrin_volume_change;
@@ -287,7 +312,7 @@ namespace thrombosim::materials
           double dg = 1.;
           for (unsigned int b = 0; b < n_microsphere_directions; ++b)
             {
-              const double x = (J - phi) * A[b] * dt;
+              const double x = (J - phi) * A[b] * dt + (x0 != nullptr ? (*x0)[b] : 0.);
               g -= rule.weights[b] * inv_rho_T * gap[b] * x * internal::exprel(-x);
               dg += rule.weights[b] * inv_rho_T * gap[b] * A[b] * dt * std::exp(-x);
             }
@@ -336,22 +361,27 @@ namespace thrombosim::materials
     // Fibrin does not depend on phi_s: explicit. Collect the data of the phi_s solve.
     std::array<Number, n>             IV;
     std::array<FibrinStep<Number>, n> fs;
-    std::array<double, n>             A, gap;
+    std::array<double, n>             A, gap, x0;
+    const double                      theta                = prm.theta;
     double                            fibrin_volume_change = 0.;
     const double                      c_fb_value           = std::max(scalar_value(c_fb), 0.);
     const double B = prm.collagen_kinetics.M * prm.collagen_kinetics.k0 / rho0_c;
     for (unsigned int b = 0; b < n; ++b)
       {
         IV[b] = internal::contract(C, rule.M[b]);
-        fs[b] = fibrin_degradation_step(prm.fibrin_kinetics, IV[b], c_pl, dt);
+        fs[b] =
+          fibrin_degradation_step(prm.fibrin_kinetics, IV[b], c_pl, dt, theta, old.fibrin_rate[b]);
         fibrin_volume_change +=
           rule.weights[b] * inv_rho_T_f * old.fibrin.rho[b] * (scalar_value(fs[b].factor) - 1.);
-        A[b]   = B * internal::ipow(scalar_value(IV[b]), prm.collagen_kinetics.gamma) * c_fb_value;
+        A[b] =
+          theta * B * internal::ipow(scalar_value(IV[b]), prm.collagen_kinetics.gamma) * c_fb_value;
+        x0[b]  = (1. - theta) * old.collagen_rate[b] * dt;
         gap[b] = rho0_c - old.collagen.rho[b];
       }
 
-    const double J_value  = scalar_value(J);
-    const double phi_star = solve_phi_s(old.phi_s, fibrin_volume_change, A, gap, J_value, dt);
+    const double J_value = scalar_value(J);
+    const double phi_star =
+      solve_phi_s(old.phi_s, fibrin_volume_change, A, gap, J_value, dt, theta < 1. ? &x0 : nullptr);
     if (!(J_value - phi_star > 0.))
       {
         std::ostringstream msg;
@@ -376,7 +406,9 @@ namespace thrombosim::materials
                                                                     J,
                                                                     Number(phi_star),
                                                                     c_fb,
-                                                                    dt);
+                                                                    dt,
+                                                                    theta,
+                                                                    old.collagen_rate[b]);
             const double               w = rule.weights[b];
             g -= (w * inv_rho_T_f * old.fibrin.rho[b]) * (fs[b].factor - 1.) +
                  (w * inv_rho_T_c) * s.deposited;
@@ -387,8 +419,16 @@ namespace thrombosim::materials
 
     std::array<CollagenStep<Number>, n> cs;
     for (unsigned int b = 0; b < n; ++b)
-      cs[b] = collagen_deposition_step(
-        prm.collagen_kinetics, rho0_c, old.collagen.rho[b], IV[b], J, phi_s, c_fb, dt);
+      cs[b] = collagen_deposition_step(prm.collagen_kinetics,
+                                       rho0_c,
+                                       old.collagen.rho[b],
+                                       IV[b],
+                                       J,
+                                       phi_s,
+                                       c_fb,
+                                       dt,
+                                       theta,
+                                       old.collagen_rate[b]);
 
     // Implicit differentiation of g(phi; C, c) = 0.
     Number                        g_phi = Number(1.), g_J = Number(0.);
@@ -462,6 +502,10 @@ namespace thrombosim::materials
             trial->collagen_deposited[b] = scalar_value(cs[b].deposited);
             trial->rho_f[b]              = old.fibrin.rho[b] * trial->fibrin_factor[b];
             trial->rho_c[b]              = scalar_value(cs[b].rho);
+            trial->fibrin_rate[b] =
+              fibrin_rate_coefficient(prm.fibrin_kinetics, scalar_value(IV[b]), scalar_value(c_pl));
+            trial->collagen_rate[b] = collagen_rate_coefficient(
+              prm.collagen_kinetics, rho0_c, J_value - phi_star, scalar_value(IV[b]), c_fb_value);
           }
         trial->phi_s = scalar_value(phi_s);
         trial->valid = true;
