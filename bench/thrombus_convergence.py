@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Mesh and step convergence of the occlusive thrombus (doc/thrombus.md): the mid-plane
-rho_r^f, rho_r^c and c^fb at r = 0 and r = 0.3 mm at days 14 and 56 on three meshes and two
-step sizes, with the observed convergence. Prints a Markdown table.
+rho_r^f, rho_r^c and c^fb at r = 0, 0.3 and 0.5 mm at days 14 and 56 on three meshes (the
+thrombus's radial cells doubled each time; one more with the axial cells doubled) and two step
+sizes, with the observed convergence. Prints a Markdown table.
 
   bench/thrombus_convergence.py [WORKDIR]     (binary: $THROMBOSIM_BIN, else build/thrombosim)
 """
@@ -16,11 +17,11 @@ REPO = os.path.dirname(HERE)
 BIN = os.environ.get("THROMBOSIM_BIN", os.path.join(REPO, "build", "thrombosim"))
 PRM = os.path.join(REPO, "examples", "thrombus", "thrombus.prm")
 DAY = 86400.0
-MESHES = {"coarse": (3, 1, 4, 2), "default": (6, 2, 8, 4), "fine": (12, 4, 16, 8)}
-STEPS = {"dt": ("60", "43200"), "dt/2": ("30", "21600")}
-PROBES = "Output/Probes=r0: 0 0; r03: 0.3 0"
-QUANTITIES = [("r0", "rho_f"), ("r0", "rho_c"), ("r0", "fb"), ("r03", "rho_f"), ("r03", "rho_c"),
-              ("r03", "fb")]
+MESHES = {"coarse": (12, 2, 4, 2), "default": (24, 2, 4, 2), "fine": (48, 2, 4, 2),
+          "default, axial x2": (24, 2, 8, 4)}
+STEPS = {"dt": ("60", "21600"), "dt/2": ("30", "10800")}
+PROBES = "Output/Probes=r0: 0 0; r03: 0.3 0; r05: 0.5 0"
+QUANTITIES = [(p, q) for p in ("r0", "r03", "r05") for q in ("rho_f", "rho_c", "fb")]
 
 
 def run(work, mesh, steps):
@@ -50,7 +51,7 @@ def main():
     os.makedirs(work, exist_ok=True)
     results = {}
     for mesh in MESHES:
-        for steps in STEPS:
+        for steps in (STEPS if "axial" not in mesh else ["dt"]):
             results[(mesh, steps)] = run(work, mesh, steps)
             print(f"{mesh:8s} {steps:5s} {results[(mesh, steps)][1]:7.1f} s "
                   f"{results[(mesh, steps)][2]} steps", flush=True)
@@ -67,8 +68,9 @@ def main():
     scale = {q: max(abs(v[(d, p, qq)]) for (v, _, _) in results.values() for (d, p, qq) in v
                     if qq == q) for _, q in QUANTITIES}
     for (mesh, steps), (v, s, n) in results.items():
-        worst = max(abs(v[k] - ref[k]) / scale[k[2]] for k in v)
-        print(f"  {mesh:8s} {steps:5s}: {100 * worst:.2f} % of the quantity's scale")
+        worst = max(v, key=lambda k: abs(v[k] - ref[k]) / scale[k[2]])
+        print(f"  {mesh:18s} {steps:5s}: {100 * abs(v[worst] - ref[worst]) / scale[worst[2]]:.2f} %"
+              f" of the quantity's scale (the largest: {worst[1]} {worst[2]} day {int(worst[0])})")
     return 0
 
 

@@ -88,8 +88,8 @@ namespace thrombosim::physics
   {
     if (thrombus && fibre_matrix)
       {
-        h.fibres      = std::make_unique<materials::ReactiveFibrePointState>();
-        h.fibre_cache = std::make_unique<FibreCache>();
+        h.fibres         = std::make_unique<materials::ReactiveFibrePointState>();
+        h.fibre_cache    = std::make_unique<FibreCache>();
         const auto c0_of = [&](const int index, const double constant) {
           return index < 0 ? constant : c0[index];
         };

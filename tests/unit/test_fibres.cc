@@ -917,9 +917,9 @@ TEST(Kinetics, CollagenExactWithoutVolumeEffect)
 // test can tell the two apart) and halves with the step (ratio within 1.8-2.2, 20 vs 40 steps).
 TEST(Kinetics, TrapezoidalExactForLinearCoefficients)
 {
-  const Tensor<2, 3>          F = make_F({{1.2, 0.05, 0., 0., 0.9, 0.1, 0., 0., 1.05}});
-  const SymmetricTensor<2, 3> C = right_cauchy_green(F);
-  const double                J = dealii::determinant(F);
+  const Tensor<2, 3>          F     = make_F({{1.2, 0.05, 0., 0., 0.9, 0.1, 0., 0., 1.05}});
+  const SymmetricTensor<2, 3> C     = right_cauchy_green(F);
+  const double                J     = dealii::determinant(F);
   const double                c_pl0 = 1e-3, c_pl1 = 2e-3, c_fb0 = 0., c_fb1 = 1e-8;
   auto run = [&](const double theta, const unsigned int gamma, const unsigned int n_steps) {
     ReactiveFibreParameters prm;
