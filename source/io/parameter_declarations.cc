@@ -561,18 +561,26 @@ namespace thrombosim
   declare_linear_solver(ParameterHandler &prm)
   {
     enter(prm, "Linear solver");
-    declare(prm,
-            "Type",
-            "direct",
-            Selection("direct|mumps|klu|amg|iterative"),
-            "direct: KLU for systems below 2000 unknowns on one rank, MUMPS otherwise; mumps: "
-            "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
-            "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); amg: FGMRES with a "
-            "field-split preconditioner, one algebraic multigrid V-cycle (Trilinos ML) per "
-            "field, the fluid pressure's on the SIMPLE Schur complement (doc/performance.md; "
-            "for large 3D meshes); iterative: GMRES with an ILU preconditioner.");
+    declare(
+      prm,
+      "Type",
+      "auto",
+      Selection("auto|direct|mumps|klu|amg|iterative"),
+      "auto: direct up to Amg above unknowns (100000), amg above them (where amg became the faster, "
+      "doc/performance.md); direct: KLU for systems below 2000 unknowns on one rank, MUMPS "
+      "otherwise; mumps: "
+      "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
+      "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); amg: FGMRES with a "
+      "field-split preconditioner, one algebraic multigrid V-cycle (Trilinos ML) per "
+      "field, the fluid pressure's on the SIMPLE Schur complement (doc/performance.md; "
+      "for large 3D meshes); iterative: GMRES with an ILU preconditioner.");
     declare(prm, "Tolerance", "1e-10", Double(0, 1), "amg, iterative: relative residual.");
     declare(prm, "Max iterations", "2000", Integer(1, 1000000), "amg, iterative: iterations.");
+    declare(prm,
+            "Amg above",
+            "100000",
+            Integer(0, 2000000000),
+            "auto: the number of unknowns above which amg is used instead of direct.");
     leave(prm);
   }
 

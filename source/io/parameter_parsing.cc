@@ -351,6 +351,7 @@ namespace thrombosim
     p.solver.type           = prm.get("Type");
     p.solver.tolerance      = prm.get_double("Tolerance");
     p.solver.max_iterations = prm.get_integer("Max iterations");
+    p.solver.amg_above      = prm.get_integer("Amg above");
     prm.leave_subsection();
   }
 

@@ -41,9 +41,11 @@ namespace thrombosim
                          par.solver.type == "klu"       ? Method::klu :
                          par.solver.type == "mumps"     ? Method::mumps :
                          par.solver.type == "amg"       ? Method::amg :
-                                                          Method::direct;
+                         par.solver.type == "direct"    ? Method::direct :
+                                                          Method::automatic;
       s.tolerance      = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
+      s.amg_threshold  = par.solver.amg_above;
       return s;
     }
 
@@ -250,7 +252,11 @@ namespace thrombosim
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
              " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
              std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s) x " +
-             std::to_string(MultithreadInfo::n_threads()) + " thread(s)");
+             std::to_string(MultithreadInfo::n_threads()) + " thread(s), linear solver " +
+             LinearSolver::name(LinearSolver::resolve(linear_solver_settings(par),
+                                                      summary.n_dofs,
+                                                      Utilities::MPI::n_mpi_processes(mpi),
+                                                      true)));
 
     const TimeStepper::Settings ts = run_time_settings(par, curves);
     TimeStepper                 stepper(ts);

@@ -22,6 +22,39 @@ namespace thrombosim
 {
   using namespace dealii;
 
+  LinearSolver::Settings::Method
+  LinearSolver::resolve(const Settings     &settings,
+                        const unsigned long n_rows,
+                        const unsigned int  n_ranks,
+                        const bool          has_layout)
+  {
+    using Method = Settings::Method;
+    Method m     = settings.method;
+    if (m == Method::automatic)
+      m = has_layout && n_rows > settings.amg_threshold ? Method::amg : Method::direct;
+    if (m == Method::direct)
+      m = n_ranks > 1 || n_rows > settings.direct_threshold ? Method::mumps : Method::klu;
+    return m;
+  }
+
+  std::string
+  LinearSolver::name(const Settings::Method resolved)
+  {
+    switch (resolved)
+      {
+        case Settings::Method::klu:
+          return "KLU";
+        case Settings::Method::mumps:
+          return "MUMPS";
+        case Settings::Method::amg:
+          return "FGMRES + field-split AMG";
+        case Settings::Method::iterative:
+          return "GMRES + ILU";
+        default:
+          return "unresolved";
+      }
+  }
+
   LinearSolver::LinearSolver(const Settings &settings)
     : s(settings)
   {}
@@ -51,7 +84,12 @@ namespace thrombosim
   {
     x        = 0.;
     last_its = 0;
-    if (s.method == Settings::Method::amg)
+    const Settings::Method method =
+      resolve(s,
+              A_in.m(),
+              Utilities::MPI::n_mpi_processes(A_in.get_mpi_communicator()),
+              layout.n_fields > 0);
+    if (method == Settings::Method::amg)
       {
         AssertThrow(layout.n_fields > 0, ExcMessage("Linear solver amg: no field layout set"));
         // The hierarchy is rebuilt for each matrix (each Newton iteration): the entries change.
@@ -75,7 +113,7 @@ namespace thrombosim
         total_its += last_its;
         return;
       }
-    if (s.method != Settings::Method::iterative)
+    if (method != Settings::Method::iterative)
       {
         // MUMPS or KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping
         // the solver: the ordering (symbolic factorisation) depends on the sparsity pattern
@@ -89,12 +127,8 @@ namespace thrombosim
               std::make_unique<Epetra_LinearProblem>(const_cast<Epetra_CrsMatrix *>(&A),
                                                      &x.trilinos_vector(),
                                                      &b.trilinos_vector());
-            Amesos     factory;
-            const bool mumps = s.method == Settings::Method::mumps ||
-                               (s.method == Settings::Method::direct &&
-                                (A.Comm().NumProc() > 1 ||
-                                 A.NumGlobalRows() > static_cast<int>(s.direct_threshold)));
-            const char *name = mumps ? "Amesos_Mumps" : "Amesos_Klu";
+            Amesos      factory;
+            const char *name = method == Settings::Method::mumps ? "Amesos_Mumps" : "Amesos_Klu";
             direct_solver.reset(factory.Create(name, *direct_problem));
             AssertThrow(direct_solver != nullptr,
                         ExcMessage(std::string("Trilinos was not configured with ") + name));

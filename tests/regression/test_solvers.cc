@@ -2,6 +2,8 @@
 // direct solver's answer on the whole thrombus model, and its Krylov iterations stay bounded
 // as the mesh is refined.
 
+#include <thrombosim/solvers/linear_solver.h>
+
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
@@ -111,4 +113,49 @@ TEST(LinearSolvers, FieldSplitAmgIterationsStayBoundedUnderRefinement)
     }
   EXPECT_GT(per_solve[0], 1.);
   EXPECT_LT(per_solve[1], 1.2 * per_solve[0]);
+}
+
+// Requirement: Linear solver/Type = auto (the default) is direct below Amg above unknowns and
+// amg above: KLU below 2000 on one rank, MUMPS up to the threshold or on more ranks, amg above
+// it when the problem has a field layout (else MUMPS). End to end: the 3D coarse thrombus case
+// with the threshold below its size logs the amg solver, iterates, and gives KLU's answer.
+TEST(LinearSolvers, AutomaticChoiceBySize)
+{
+  using thrombosim::LinearSolver;
+  using Method = LinearSolver::Settings::Method;
+  LinearSolver::Settings s; // automatic, thresholds 2000 and 100000
+  EXPECT_EQ(LinearSolver::resolve(s, 1999, 1, true), Method::klu);
+  EXPECT_EQ(LinearSolver::resolve(s, 1999, 2, true), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 2001, 1, true), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 100000, 1, true), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 100001, 1, true), Method::amg);
+  EXPECT_EQ(LinearSolver::resolve(s, 100001, 1, false), Method::mumps);
+  s.method = Method::direct;
+  EXPECT_EQ(LinearSolver::resolve(s, 1000000, 1, true), Method::mumps);
+  s.method = Method::klu;
+  EXPECT_EQ(LinearSolver::resolve(s, 1000000, 4, true), Method::klu);
+
+  const fs::path    d        = scratch_directory("solvers-auto");
+  const std::string prm      = source_dir() + "/examples/thrombus/thrombus_3d.prm";
+  const std::string sets     = " --set 'Mesh/Vessel/Thrombus radial cells=2'"
+                               " --set 'Mesh/Vessel/Wall radial cells=1'"
+                               " --set 'Mesh/Vessel/Thrombus axial cells=4'"
+                               " --set 'Mesh/Vessel/Wall axial cells=2'"
+                               " --set 'Time/End time=86400' --set Output/VTU=false";
+  const auto        auto_run = run_cli("run " + prm + " -o " + (d / "auto").string() + sets +
+                                  " --set 'Linear solver/Amg above=500'",
+                                d);
+  ASSERT_EQ(auto_run.status, 0) << auto_run.err;
+  const auto klu_run =
+    run_cli("run " + prm + " -o " + (d / "klu").string() + sets + " --set 'Linear solver/Type=klu'",
+            d);
+  ASSERT_EQ(klu_run.status, 0) << klu_run.err;
+  const std::string log = read_text((d / "auto" / "log.txt").string());
+  EXPECT_NE(log.find("linear solver FGMRES + field-split AMG"), std::string::npos);
+  EXPECT_NE(read_text((d / "klu" / "log.txt").string()).find("linear solver KLU"),
+            std::string::npos);
+  EXPECT_GT(iterations_per_solve(d / "auto"), 0.);
+  EXPECT_LT(table_difference((d / "auto" / "probes.csv").string(),
+                             (d / "klu" / "probes.csv").string()),
+            1e-10);
 }

@@ -248,9 +248,10 @@ namespace thrombosim
 
     struct LinearSolver
     {
-      std::string  type           = "direct";
+      std::string  type           = "auto";
       double       tolerance      = 1e-10;
       unsigned int max_iterations = 2000;
+      unsigned int amg_above      = 100000; // auto: unknowns above which amg is used
     } solver;
 
     std::string load_curves;

@@ -29,21 +29,42 @@ namespace thrombosim
       /**
        * mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0); direct: KLU
        * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise;
-       * amg: FGMRES with one AMG per field (needs set_layout()); iterative: GMRES + ILU.
+       * amg: FGMRES with one AMG per field (needs set_layout()); iterative: GMRES + ILU;
+       * automatic: direct below amg_threshold unknowns (or without a layout), amg above.
        */
       enum class Method
       {
+        automatic,
         direct,
         mumps,
         klu,
         amg,
         iterative
-      } method = Method::direct;
+      } method = Method::automatic;
       /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
       unsigned int direct_threshold = 2000;
-      double       tolerance        = 0.; // amg, iterative: relative to |rhs|
-      unsigned int max_iterations   = 0;  // amg, iterative
+      /**
+       * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank:
+       * MUMPS faster at 69k unknowns, 18.2 against 21.9 s a step; amg at 175k, 61 against 90).
+       */
+      unsigned int amg_threshold  = 100000;
+      double       tolerance      = 0.; // amg, iterative: relative to |rhs|
+      unsigned int max_iterations = 0;  // amg, iterative
     };
+
+    /**
+     * The method that solves a system of @p n_rows unknowns on @p n_ranks ranks, with or
+     * without a field layout: klu, mumps, amg or iterative (automatic and direct resolved).
+     */
+    static Settings::Method
+    resolve(const Settings     &settings,
+            const unsigned long n_rows,
+            const unsigned int  n_ranks,
+            const bool          has_layout);
+
+    /** "KLU", "MUMPS", "FGMRES + field-split AMG" or "GMRES + ILU". */
+    static std::string
+    name(const Settings::Method resolved);
 
     explicit LinearSolver(const Settings &settings);
     ~LinearSolver();
