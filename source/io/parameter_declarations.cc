@@ -581,6 +581,13 @@ namespace thrombosim
             "100000",
             Integer(0, 2000000000),
             "auto: the number of unknowns above which amg is used instead of direct.");
+    declare(prm,
+            "Amg reuse",
+            "true",
+            Bool(),
+            "amg: keep the multigrid hierarchies from one solve to the next while they work "
+            "(rebuilt when a solve needs over 1.5 times + 2 the iterations of the first one "
+            "after the last build, or fails); false: rebuilt for every solve.");
     leave(prm);
   }
 

@@ -352,6 +352,7 @@ namespace thrombosim
     p.solver.tolerance      = prm.get_double("Tolerance");
     p.solver.max_iterations = prm.get_integer("Max iterations");
     p.solver.amg_above      = prm.get_integer("Amg above");
+    p.solver.amg_reuse      = prm.get_bool("Amg reuse");
     prm.leave_subsection();
   }
 

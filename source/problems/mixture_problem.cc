@@ -46,6 +46,7 @@ namespace thrombosim
       s.tolerance      = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
       s.amg_threshold  = par.solver.amg_above;
+      s.amg_reuse      = par.solver.amg_reuse;
       return s;
     }
 
@@ -378,6 +379,9 @@ namespace thrombosim
              std::to_string(summary.failed_steps) + " failed steps, " +
              (linear_solver.total_iterations() > 0 ?
                 std::to_string(linear_solver.total_iterations()) + " linear iterations, " :
+                std::string()) +
+             (linear_solver.amg_setups() > 0 ?
+                std::to_string(linear_solver.amg_setups()) + " AMG set-ups, " :
                 std::string()) +
              scientific(summary.wall_seconds) + " s");
     return summary;

@@ -68,6 +68,7 @@ namespace thrombosim
     direct_problem.reset();
     direct_matrix = nullptr;
     block_preconditioner.reset();
+    amg_matrix = nullptr;
   }
 
   void
@@ -75,6 +76,7 @@ namespace thrombosim
   {
     layout = l;
     block_preconditioner.reset();
+    amg_matrix = nullptr;
   }
 
   void
@@ -92,24 +94,53 @@ namespace thrombosim
     if (method == Settings::Method::amg)
       {
         AssertThrow(layout.n_fields > 0, ExcMessage("Linear solver amg: no field layout set"));
-        // The hierarchy is rebuilt for each matrix (each Newton iteration): the entries change.
-        block_preconditioner = std::make_unique<BlockPreconditioner>();
-        block_preconditioner->initialize(A_in, layout);
-        SolverControl control(s.max_iterations, s.tolerance * std::max(b.l2_norm(), 1e-300));
-        SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
-          control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+        const auto attempt = [&](const bool fresh) {
+          if (fresh)
+            {
+              block_preconditioner = std::make_unique<BlockPreconditioner>();
+              block_preconditioner->initialize(A_in, layout);
+              amg_matrix = &A_in;
+              ++amg_builds;
+            }
+          x = 0.;
+          SolverControl control(s.max_iterations, s.tolerance * std::max(b.l2_norm(), 1e-300));
+          SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
+            control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+          fgmres.solve(A_in, x, b, *block_preconditioner);
+          return control.last_step();
+        };
+        const auto failure = [&](const SolverControl::NoConvergence &e) {
+          return PhysicsError("the linear solver (FGMRES with the field-split AMG) did not "
+                              "converge in " +
+                              std::to_string(s.max_iterations) + " iterations (residual " +
+                              std::to_string(e.last_residual) + ")");
+        };
+        // The hierarchies of an earlier matrix (the same sparsity, other entries) still
+        // precondition a nearby one: FGMRES solves to the tolerance either way, they set only
+        // its speed.
+        bool fresh = !s.amg_reuse || amg_rebuild || !block_preconditioner || amg_matrix != &A_in;
         try
           {
-            fgmres.solve(A_in, x, b, *block_preconditioner);
+            last_its = attempt(fresh);
           }
         catch (const SolverControl::NoConvergence &e)
           {
-            throw PhysicsError("the linear solver (FGMRES with the field-split AMG) did not "
-                               "converge in " +
-                               std::to_string(s.max_iterations) + " iterations (residual " +
-                               std::to_string(e.last_residual) + ")");
+            if (fresh)
+              throw failure(e);
+            // the kept hierarchies no longer serve: build them for this matrix and retry
+            fresh = true;
+            try
+              {
+                last_its = attempt(true);
+              }
+            catch (const SolverControl::NoConvergence &e2)
+              {
+                throw failure(e2);
+              }
           }
-        last_its = control.last_step();
+        if (fresh)
+          amg_fresh_its = last_its;
+        amg_rebuild = last_its > (3 * amg_fresh_its) / 2 + 2;
         total_its += last_its;
         return;
       }

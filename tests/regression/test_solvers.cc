@@ -65,7 +65,9 @@ namespace
 // element, p-tilde absent from the wall, plasmin and fibroblasts, fibre generations): every
 // probe and amount with FGMRES + field-split AMG (each solve to 1e-10 relative residual)
 // equals KLU's to 1e-10 of each column's largest value (measured 1.5e-13: Newton's last
-// iterations are quadratic, so the linear tolerance barely reaches the result).
+// iterations are quadratic, so the linear tolerance barely reaches the result), with the AMG
+// hierarchies kept from solve to solve (the default) and rebuilt for each; kept, they are
+// built for fewer than half the solves.
 TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
 {
   const fs::path    d    = scratch_directory("solvers-amg");
@@ -75,17 +77,39 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
                            " --set 'Mesh/Vessel/Thrombus axial cells=4'"
                            " --set 'Mesh/Vessel/Wall axial cells=2'"
                            " --set 'Time/End time=691200' --set Output/VTU=false";
-  for (const std::string type : {"klu", "amg"})
+  for (const std::string type : {"klu", "amg", "amg-fresh"})
     {
-      const auto r = run_cli("run " + prm + " -o " + (d / type).string() + sets +
-                               " --set 'Linear solver/Type=" + type + "'",
-                             d);
+      const auto r =
+        run_cli("run " + prm + " -o " + (d / type).string() + sets +
+                  " --set 'Linear solver/Type=" + type.substr(0, 3) + "'" +
+                  (type == "amg-fresh" ? " --set 'Linear solver/Amg reuse=false'" : ""),
+                d);
       ASSERT_EQ(r.status, 0) << r.err;
     }
-  EXPECT_GT(iterations_per_solve(d / "amg"), 0.);
-  for (const std::string table : {"probes.csv", "amounts.csv"})
-    EXPECT_LT(table_difference((d / "amg" / table).string(), (d / "klu" / table).string()), 1e-10)
-      << table;
+  for (const std::string amg : {"amg", "amg-fresh"})
+    {
+      EXPECT_GT(iterations_per_solve(d / amg), 0.);
+      for (const std::string table : {"probes.csv", "amounts.csv"})
+        EXPECT_LT(table_difference((d / amg / table).string(), (d / "klu" / table).string()), 1e-10)
+          << amg << " " << table;
+    }
+  // Reuse: the hierarchies are built far less often than there are solves; without it, once
+  // per solve (per Newton iteration).
+  const auto setups = [&](const std::string &amg) {
+    const std::string log = read_text((d / amg / "log.txt").string());
+    std::smatch       m;
+    EXPECT_TRUE(std::regex_search(
+      log, m, std::regex("done: \\d+ steps, (\\d+) Newton iterations, .* (\\d+) AMG set-ups")))
+      << amg;
+    return m.size() < 3 ? std::pair<double, double>{0., 0.} :
+                          std::pair<double, double>{std::stod(m[1]), std::stod(m[2])};
+  };
+  const auto [newton, reused]      = setups("amg");
+  const auto [newton_fresh, fresh] = setups("amg-fresh");
+  std::cout << "AMG set-ups: " << reused << " with reuse, " << fresh << " without, for " << newton
+            << " and " << newton_fresh << " Newton iterations" << std::endl;
+  EXPECT_EQ(fresh, newton_fresh);
+  EXPECT_LT(reused, 0.5 * newton);
 }
 
 // Requirement: iteration counts stay bounded under mesh refinement. 3D consolidation

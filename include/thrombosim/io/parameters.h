@@ -252,6 +252,7 @@ namespace thrombosim
       double       tolerance      = 1e-10;
       unsigned int max_iterations = 2000;
       unsigned int amg_above      = 100000; // auto: unknowns above which amg is used
+      bool         amg_reuse      = true;
     } solver;
 
     std::string load_curves;

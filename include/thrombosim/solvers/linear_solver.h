@@ -47,7 +47,13 @@ namespace thrombosim
        * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank:
        * MUMPS faster at 69k unknowns, 18.2 against 21.9 s a step; amg at 175k, 61 against 90).
        */
-      unsigned int amg_threshold  = 100000;
+      unsigned int amg_threshold = 100000;
+      /**
+       * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
+       * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
+       * of the first solve after the last build, when one fails, or for a new matrix/layout.
+       */
+      bool         amg_reuse      = true;
       double       tolerance      = 0.; // amg, iterative: relative to |rhs|
       unsigned int max_iterations = 0;  // amg, iterative
     };
@@ -99,6 +105,13 @@ namespace thrombosim
       return total_its;
     }
 
+    /** amg: how many times the hierarchies were built. */
+    unsigned long
+    amg_setups() const
+    {
+      return amg_builds;
+    }
+
   private:
     const Settings s;
     /** The direct solver, its linear problem and the matrix it was set up for. */
@@ -107,7 +120,12 @@ namespace thrombosim
     const Epetra_CrsMatrix               *direct_matrix = nullptr;
     FieldLayout                           layout;
     std::unique_ptr<BlockPreconditioner>  block_preconditioner;
-    unsigned int                          last_its  = 0;
-    unsigned long                         total_its = 0;
+    /** The matrix the hierarchy was built for, the iterations of its first solve. */
+    const dealii::TrilinosWrappers::SparseMatrix *amg_matrix    = nullptr;
+    unsigned int                                  amg_fresh_its = 0;
+    bool                                          amg_rebuild   = true;
+    unsigned long                                 amg_builds    = 0;
+    unsigned int                                  last_its      = 0;
+    unsigned long                                 total_its     = 0;
   };
 } // namespace thrombosim
