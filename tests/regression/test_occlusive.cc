@@ -211,3 +211,43 @@ TEST(OcclusiveThrombus, Compaction)
   EXPECT_LT(a.at(row_at(a, 56. * day), "mixture_volume"), 0.95 * v0);
   EXPECT_LT(probe(56. * day, "axis_J"), probe(7. * day, "axis_J") - 0.02);
 }
+
+// Requirement (issue 11 item 5, in small): the 3D quarter segment (thrombus_3d.prm) is the
+// axisymmetric problem. On the coarsest mesh of both (2 + 1 radial, 4 + 2 axial cells) to
+// day 8, the mid-plane probes at r = 0, 0.3, 0.55 mm agree in c^pl to 1e-6 of the blood value
+// and in rho_f to 1e-3 of rho_0 (measured 1e-8 and 5e-5 at day 7; the meshes differ, so this is
+// a discretisation difference), and no fibroblast or collagen is anywhere before day 7 in
+// either. The 1 % agreement of the fibroblast front on days 14-56 needs 12 radial cells
+// (bench/thrombus_3d_agreement.py: 0.63 % at most, a 37-min 3D run; doc/thrombus.md).
+TEST(OcclusiveThrombus, ThreeDQuarterIsTheAxisymmetricProblem)
+{
+  const std::vector<std::string> sets = {"Mesh/Vessel/Thrombus radial cells=2",
+                                         "Mesh/Vessel/Wall radial cells=1",
+                                         "Mesh/Vessel/Thrombus axial cells=4",
+                                         "Mesh/Vessel/Wall axial cells=2",
+                                         "Time/End time=691200"};
+  auto                           s2 = sets, s3 = sets;
+  s2.push_back("Output/Probes=a: 0 0; b: 0.3 0; c: 0.55 0");
+  s3.push_back("Output/Probes=a: 0 0 0; b: 0.3 0 0; c: 0.55 0 0");
+  const RunSummary r2 =
+    run(quiet_options(source_dir() + "/examples/thrombus/thrombus.prm", false, s2));
+  const RunSummary r3 =
+    run(quiet_options(source_dir() + "/examples/thrombus/thrombus_3d.prm", false, s3));
+  for (const double t : {day / 8., 7. * day}) // must-points of both
+    for (const std::string p : {"a", "b", "c"})
+      {
+        const std::size_t i2 = row_at(r2.probes, t), i3 = row_at(r3.probes, t);
+        EXPECT_LT(std::abs(r2.probes.at(i2, p + "_pl") - r3.probes.at(i3, p + "_pl")),
+                  1e-6 * c_blood)
+          << p << " day " << t / day;
+        EXPECT_LT(std::abs(r2.probes.at(i2, p + "_rho_f") - r3.probes.at(i3, p + "_rho_f")),
+                  1e-3 * rho0)
+          << p << " day " << t / day;
+        EXPECT_EQ(r3.probes.at(i3, p + "_fb"), 0.) << p;
+        EXPECT_EQ(r3.probes.at(i3, p + "_rho_c"), 0.) << p;
+      }
+  // day 8: the fibroblasts have entered both, at the near-wall probe first
+  const std::size_t i2 = row_at(r2.probes, 691200.), i3 = row_at(r3.probes, 691200.);
+  EXPECT_GT(r2.probes.at(i2, "c_fb"), r2.probes.at(i2, "a_fb"));
+  EXPECT_GT(r3.probes.at(i3, "c_fb"), r3.probes.at(i3, "a_fb"));
+}
