@@ -58,6 +58,16 @@ namespace
       << log.substr(log.size() > 400 ? log.size() - 400 : 0);
     return m.size() < 3 ? 0. : std::stod(m[2]) / std::stod(m[1]);
   }
+
+  /** The options of the 3D quarter thrombus on its coarsest mesh, run to @p end_time s. */
+  std::string
+  coarse_3d_thrombus(const int end_time)
+  {
+    return " --set 'Mesh/Vessel/Thrombus radial cells=2' --set 'Mesh/Vessel/Wall radial cells=1'"
+           " --set 'Mesh/Vessel/Thrombus axial cells=4' --set 'Mesh/Vessel/Wall axial cells=2'"
+           " --set 'Time/End time=" +
+           std::to_string(end_time) + "' --set Output/VTU=false";
+  }
 } // namespace
 
 // Requirement: the iterative solver changes how the Newton steps are solved, not what is
@@ -72,11 +82,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
 {
   const fs::path    d    = scratch_directory("solvers-amg");
   const std::string prm  = source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets = " --set 'Mesh/Vessel/Thrombus radial cells=2'"
-                           " --set 'Mesh/Vessel/Wall radial cells=1'"
-                           " --set 'Mesh/Vessel/Thrombus axial cells=4'"
-                           " --set 'Mesh/Vessel/Wall axial cells=2'"
-                           " --set 'Time/End time=691200' --set Output/VTU=false";
+  const std::string sets = coarse_3d_thrombus(691200);
   for (const std::string type : {"klu", "amg", "amg-fresh"})
     {
       const auto r =
@@ -161,11 +167,7 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 
   const fs::path    d        = scratch_directory("solvers-auto");
   const std::string prm      = source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets     = " --set 'Mesh/Vessel/Thrombus radial cells=2'"
-                               " --set 'Mesh/Vessel/Wall radial cells=1'"
-                               " --set 'Mesh/Vessel/Thrombus axial cells=4'"
-                               " --set 'Mesh/Vessel/Wall axial cells=2'"
-                               " --set 'Time/End time=86400' --set Output/VTU=false";
+  const std::string sets     = coarse_3d_thrombus(86400);
   const auto        auto_run = run_cli("run " + prm + " -o " + (d / "auto").string() + sets +
                                   " --set 'Linear solver/Amg above=500'",
                                 d);
