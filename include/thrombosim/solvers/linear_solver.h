@@ -44,10 +44,11 @@ namespace thrombosim
       /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
       unsigned int direct_threshold = 2000;
       /**
-       * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank:
-       * MUMPS faster at 69k unknowns, 18.2 against 21.9 s a step; amg at 175k, 61 against 90).
+       * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank,
+       * amg with set-up reuse: MUMPS 1.28x faster at 25k unknowns, amg 1.57x faster at 69k;
+       * interpolated in log size, amg is 10 % faster from about 40k).
        */
-      unsigned int amg_threshold = 100000;
+      unsigned int amg_threshold = 40000;
       /**
        * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
