@@ -42,16 +42,22 @@ namespace thrombosim
   /** What a run did, for tests and benchmarks. Rank 0 holds the tables. */
   struct RunSummary
   {
-    unsigned long              n_dofs            = 0;
-    unsigned long              n_cells           = 0;
-    double                     reference_volume  = 0.; // mm^3 (axisymmetric: whole body)
-    unsigned int               steps             = 0;
-    unsigned int               failed_steps      = 0;
-    unsigned int               newton_iterations = 0;
-    double                     wall_seconds      = 0.;
-    Table                      probes;     // time, <probe>_u<c>, _p, _J, _<solute>, _<solute>_dzz
-    Table                      boundaries; // time, b<id>_F<c>, b<id>_Q, b<id>_<solute>_Q
-    Table                      amounts;    // time, fluid_volume, <solute> (total amounts)
+    unsigned long n_dofs            = 0;
+    unsigned long n_cells           = 0;
+    double        reference_volume  = 0.; // mm^3 (axisymmetric: whole body)
+    unsigned int  steps             = 0;
+    unsigned int  failed_steps      = 0;
+    unsigned int  newton_iterations = 0;
+    double        wall_seconds      = 0.;
+    /**
+     * Where the wall time went (rank 0's clock, seconds): the assembly of residuals and
+     * Jacobians (the constitutive updates at the points included), the linear solves, the
+     * fibre-history commits, and the outputs (tables, VTU, checkpoints).
+     */
+    double assembly_seconds = 0., solve_seconds = 0., history_seconds = 0., output_seconds = 0.;
+    Table  probes;     // time, <probe>_u<c>, _p, _J, _<solute>, _<solute>_dzz
+    Table  boundaries; // time, b<id>_F<c>, b<id>_Q, b<id>_<solute>_Q
+    Table  amounts;    // time, fluid_volume, <solute> (total amounts)
     std::vector<NewtonHistory> newton;
     /** With fibres: (file name, per-direction densities at a probe: time, d01..d45). */
     std::vector<std::pair<std::string, Table>> direction_tables;

@@ -21,6 +21,7 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -28,6 +29,42 @@
 
 namespace thrombosim
 {
+  namespace
+  {
+    /** Adds the wall time of its scope to a total (the run's profile). */
+    class PhaseClock
+    {
+    public:
+      explicit PhaseClock(double &total)
+        : total(total)
+        , start(std::chrono::steady_clock::now())
+      {}
+      ~PhaseClock()
+      {
+        total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      PhaseClock(const PhaseClock &) = delete;
+      PhaseClock &
+      operator=(const PhaseClock &) = delete;
+
+    private:
+      double                                     &total;
+      const std::chrono::steady_clock::time_point start;
+    };
+
+
+
+    std::string
+    share(const double seconds, const double total)
+    {
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(seconds < 10. ? 2 : 1) << seconds << " s ("
+        << std::setprecision(0) << 100. * seconds / std::max(total, 1e-300) << " %)";
+      return s.str();
+    }
+  } // namespace
+
+
   using namespace dealii;
 
   namespace
@@ -152,6 +189,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::assemble(const bool with_matrix, const Vector &state, Vector &rhs)
   {
+    PhaseClock clock(summary.assembly_seconds);
     assembler.assemble(with_matrix, state, rhs, true, step_data, &jacobian);
   }
 
@@ -163,6 +201,7 @@ namespace thrombosim
   {
     try
       {
+        PhaseClock clock(summary.solve_seconds);
         linear_solver.solve(jacobian, update, rhs);
       }
     catch (const dealii::ExceptionBase &e)
@@ -212,6 +251,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::commit_history()
   {
+    PhaseClock                     clock(summary.history_seconds);
     double                         n_points = 0.;
     const materials::HistoryMemory memory =
       assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
@@ -317,7 +357,10 @@ namespace thrombosim
             summary.newton_iterations += its;
             summary.newton.push_back(hist);
             // before the commit: the reactions need the old state
-            reports->record(solution, solution_ghosted, step_data);
+            {
+              PhaseClock clock(summary.output_seconds);
+              reports->record(solution, solution_ghosted, step_data);
+            }
             commit_history();
             if (step % par.output.vtu_every == 0 || stepper.at_must_point() || stepper.finished())
               write_vtu();
@@ -369,7 +412,10 @@ namespace thrombosim
                   std::to_string(position.step) + ", t = " + scientific(t_old) + " s)");
               }
           }
-        checkpoint_after_step(stepper, converged, timer.wall_time());
+        {
+          PhaseClock clock(summary.output_seconds);
+          checkpoint_after_step(stepper, converged, timer.wall_time());
+        }
       }
     summary.steps        = position.step;
     summary.wall_seconds = timer.wall_time();
@@ -384,6 +430,13 @@ namespace thrombosim
                 std::to_string(linear_solver.amg_setups()) + " AMG set-ups, " :
                 std::string()) +
              scientific(summary.wall_seconds) + " s");
+    const double rest = summary.wall_seconds - summary.assembly_seconds - summary.solve_seconds -
+                        summary.history_seconds - summary.output_seconds;
+    log_line("time: assembly " + share(summary.assembly_seconds, summary.wall_seconds) +
+             ", linear solves " + share(summary.solve_seconds, summary.wall_seconds) +
+             ", fibre history " + share(summary.history_seconds, summary.wall_seconds) +
+             ", output " + share(summary.output_seconds, summary.wall_seconds) + ", the rest " +
+             share(std::max(rest, 0.), summary.wall_seconds));
     return summary;
   }
 
@@ -393,6 +446,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::write_vtu()
   {
+    PhaseClock clock(summary.output_seconds);
     writer.write(position.step, solution_ghosted, step_data);
     position.vtu_step = position.step;
   }

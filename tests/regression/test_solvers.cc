@@ -185,3 +185,25 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
                              (d / "klu" / "probes.csv").string()),
             1e-10);
 }
+
+// Requirement: a run says where its time went (RunSummary and the log's "time:" line, read
+// by bench/bench_solvers.py): the assembly, the linear solves, the fibre-history commits and
+// the outputs are timed apart, as disjoint parts of the run's wall time. On the deposition box
+// case (fibres with generations, a solute, flow) each phase takes time, and together they are
+// no more than the wall time and most of it (what is left is Newton's vector work).
+TEST(RunProfile, PhasesArePartsOfTheWallTime)
+{
+  const thrombosim::RunSummary s =
+    thrombosim::testing::run_text(thrombosim::testing::deposition_box_case(20, 2, 5));
+  std::cout << "wall " << s.wall_seconds << " s: assembly " << s.assembly_seconds << ", solves "
+            << s.solve_seconds << ", history " << s.history_seconds << ", output "
+            << s.output_seconds << std::endl;
+  EXPECT_GT(s.steps, 3u);
+  EXPECT_GT(s.assembly_seconds, 0.);
+  EXPECT_GT(s.solve_seconds, 0.);
+  EXPECT_GT(s.history_seconds, 0.);
+  EXPECT_GT(s.output_seconds, 0.);
+  const double phases = s.assembly_seconds + s.solve_seconds + s.history_seconds + s.output_seconds;
+  EXPECT_LE(phases, s.wall_seconds);
+  EXPECT_GT(phases, 0.5 * s.wall_seconds);
+}
