@@ -16,6 +16,8 @@
 #include <Epetra_CrsMatrix.h>
 #include <Epetra_LinearProblem.h>
 #include <algorithm>
+#include <cstdlib>
+#include <dlfcn.h>
 #include <string>
 
 namespace thrombosim
@@ -55,6 +57,32 @@ namespace thrombosim
       }
   }
 
+  namespace
+  {
+    /**
+     * OpenBLAS (Debian's libopenblas0-pthread, which scripts/setup installs; the alternatives
+     * system then puts it behind libblas.so.3 in place of the generic ATLAS) runs MUMPS's dense
+     * fronts about twice as fast as ATLAS, but starts a thread per core. One BLAS thread: a
+     * second sped the solves of 3D consolidation at 69k unknowns up by 1.2x, but on the 3D
+     * thrombus it slowed the threaded assembly by a third (an idle OpenBLAS thread spins for a
+     * while after each solve, on the core an assembly thread needs), and several ranks would
+     * oversubscribe the cores. One thread also keeps the answers independent of the machine.
+     * OPENBLAS_NUM_THREADS, if set, decides instead. Looked up at run time: with another BLAS
+     * there is nothing to do.
+     */
+    void
+    one_blas_thread()
+    {
+      static const bool done = []() {
+        if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
+          if (void *f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))
+            reinterpret_cast<void (*)(int)>(f)(1);
+        return true;
+      }();
+      (void)done;
+    }
+  } // namespace
+
   LinearSolver::LinearSolver(const Settings &settings)
     : s(settings)
   {}
@@ -86,6 +114,7 @@ namespace thrombosim
   {
     x        = 0.;
     last_its = 0;
+    one_blas_thread();
     const Settings::Method method =
       resolve(s,
               A_in.m(),
