@@ -45,10 +45,10 @@ namespace thrombosim
       unsigned int direct_threshold = 2000;
       /**
        * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank,
-       * amg with set-up reuse: MUMPS 1.28x faster at 25k unknowns, amg 1.57x faster at 69k;
-       * interpolated in log size, amg is 10 % faster from about 40k).
+       * OpenBLAS, amg with set-up reuse: MUMPS/amg time 0.89, 0.95, 1.01 at 69k, 103k, 175k
+       * unknowns, amg's memory 0.78-0.88x MUMPS's and growing slower): amg above 150k.
        */
-      unsigned int amg_threshold = 40000;
+      unsigned int amg_threshold = 150000;
       /**
        * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
