@@ -7,13 +7,21 @@ prints figures and ratios.
    mumps | amg), FGMRES iterations per Newton iteration, and the peak memory of each process
    (one rank). KLU is left out above 25k unknowns (43 s per step there), MUMPS above 70k.
    --large adds a 1.4M-unknown mesh (AMG only; about 10 GB, many minutes per step).
-2. The threaded assembly: the 3D quarter thrombus on its coarsest mesh (fibres with their
-   generations at every point, the three-field wall) for its first 16 simulated days, with
-   --threads 1 and --threads 2: wall seconds and the ratio. Pairs run in turn (1 2 1 2 ...)
-   so that a drifting machine moves both alike.
+2. The threaded assembly: the 3D quarter thrombus (fibres with their generations at every
+   point, the three-field wall) on its default mesh for its first 4 simulated days, with
+   --threads 1 and --threads 2: the assembly's seconds (the run's own "time:" line), the
+   whole run's, and the ratios. Pairs run in turn (1 2 1 2 ...) so that a drifting machine
+   moves both alike.
+3. --scaling: strong and weak scaling of 3D consolidation with the amg solver at 1 and 2 MPI
+   ranks x 1 and 2 threads per rank: seconds per step, FGMRES iterations per Newton
+   iteration, the peak memory of the largest process, the seconds in assembly and in the
+   solves, and the parallel efficiency t(1 rank) / (2 t(2 ranks)). Meshes of about 10k and
+   100k unknowns; --large adds about 1M unknowns (one rank x 2 threads and 2 ranks x 1
+   thread only: about 17 GB and a quarter of an hour each). Weak: a mesh of twice the cells
+   (and about the same cell shape, which the AMG iterations depend on) on 2 ranks.
 
-  bench/bench_solvers.py [--pairs N] [--quick] [--large] [--no-threads]
-                                                     (binary: $THROMBOSIM_BIN)
+  bench/bench_solvers.py [--pairs N] [--quick] [--large] [--no-threads] [--no-solvers]
+                         [--scaling]                 (binary: $THROMBOSIM_BIN)
 """
 import os
 import re
@@ -30,23 +38,32 @@ SIZE = re.compile(r"(\d+) cells, (\d+) dofs")
 
 
 LINEAR = re.compile(r"(\d+) linear iterations")
+PHASES = re.compile(r"time: assembly ([0-9.]+) s .*linear solves ([0-9.]+) s")
 
 
-def run(prm, sets, out, threads=1):
-    """Process wall seconds, steps, Newton iterations, dofs, linear iterations, peak MB."""
+def run(prm, sets, out, threads=1, ranks=1, phases=False):
+    """Process wall seconds, steps, Newton iterations, dofs, linear iterations, peak MB (the
+    largest process); with phases also the seconds in assembly and in the linear solves."""
     timer = ["/usr/bin/time", "-f", "maxrss %M"] if os.path.exists("/usr/bin/time") else []
-    cmd = timer + [BIN, "run", prm, "-o", out, "--threads", str(threads), "--set",
-                   "Output/VTU=false"]
+    mpi = ["mpirun", "-np", str(ranks), "--bind-to", "none"] if ranks > 1 else []
+    cmd = timer + mpi + [BIN, "run", prm, "-o", out, "--threads", str(threads), "--set",
+                         "Output/VTU=false"]
     for s in sets:
         cmd += ["--set", s]
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
     t0 = time.monotonic()
-    p = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    p = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env)
     wall = time.monotonic() - t0
     m, z = DONE.search(p.stdout), SIZE.search(p.stdout)
     lin = LINEAR.search(p.stdout)
     rss = re.search(r"maxrss (\d+)", p.stderr)
-    return (wall, int(m.group(1)), int(m.group(2)), int(z.group(2)),
-            int(lin.group(1)) if lin else 0, int(rss.group(1)) / 1024 if rss else 0.)
+    r = (wall, int(m.group(1)), int(m.group(2)), int(z.group(2)),
+         int(lin.group(1)) if lin else 0, int(rss.group(1)) / 1024 if rss else 0.)
+    if phases:
+        f = PHASES.search(p.stdout)
+        r += (float(f.group(1)), float(f.group(2)))
+    return r
 
 
 def solvers(quick, large):
@@ -62,7 +79,7 @@ def solvers(quick, large):
           "MUMPS MB | AMG MB | MUMPS / AMG |")
     print("|---|---|---|---|---|---|---|---|---|")
     for mesh in meshes:
-        sets = [f"Mesh/Box subdivisions={mesh}", "Time/End time=30", "Time/Initial step=10",
+        sets = [f"Mesh/Box subdivisions={mesh}", "Mesh/Check size=false", "Time/End time=30", "Time/Initial step=10",
                 "Time/Maximum step=10", "Time/Must points=", "Output/Probes="]
         cells = 1
         for n in mesh.split(","):
@@ -82,28 +99,65 @@ def solvers(quick, large):
 
 def threads(pairs):
     prm = os.path.join(REPO, "examples", "thrombus", "thrombus_3d.prm")
-    sets = ["Mesh/Vessel/Thrombus radial cells=2", "Mesh/Vessel/Wall radial cells=1",
-            "Mesh/Vessel/Thrombus axial cells=4", "Mesh/Vessel/Wall axial cells=2",
-            "Time/End time=1382400"]
+    sets = ["Time/End time=345600"]
     one, two = [], []
     for _ in range(pairs):
-        one.append(run(prm, sets, "/tmp/bench-threads-1", 1)[0])
-        two.append(run(prm, sets, "/tmp/bench-threads-2", 2)[0])
-    ratios = [a / b for a, b in zip(one, two)]
-    print("== threaded assembly: 3D quarter thrombus, coarsest mesh, day 0 to 16 (process wall)")
-    print(f"1 thread : median {statistics.median(one):.1f} s  ({', '.join(f'{x:.1f}' for x in one)})")
-    print(f"2 threads: median {statistics.median(two):.1f} s  ({', '.join(f'{x:.1f}' for x in two)})")
-    print(f"speed-up 1 -> 2 threads, pair by pair: median {statistics.median(ratios):.2f} "
-          f"(min {min(ratios):.2f}, max {max(ratios):.2f})")
+        one.append(run(prm, sets, "/tmp/bench-threads-1", 1, phases=True))
+        two.append(run(prm, sets, "/tmp/bench-threads-2", 2, phases=True))
+    med = statistics.median
+    print(f"== threaded assembly: 3D quarter thrombus, default mesh ({one[0][3]} dofs), "
+          "day 0 to 4, pairs in turn")
+    for name, k in (("assembly", 6), ("linear solves", 7), ("whole run", 0)):
+        a, b = [r[k] for r in one], [r[k] for r in two]
+        ratios = [x / y for x, y in zip(a, b)]
+        print(f"{name:14s}: 1 thread median {med(a):.1f} s, 2 threads {med(b):.1f} s; "
+              f"speed-up pair by pair median {med(ratios):.2f} (min {min(ratios):.2f}, "
+              f"max {max(ratios):.2f})")
+
+
+def scaling(large):
+    prm = os.path.join(REPO, "examples", "terzaghi", "terzaghi.prm")
+    base = ["Time/End time=30", "Time/Initial step=10", "Time/Maximum step=10",
+            "Time/Must points=", "Output/Probes=", "Linear solver/Type=amg"]
+    # (n, n, nz) boxes of 1/4 x 1/4 x 1 mm, and for the weak rows one of about twice the cells
+    meshes = [(3, 32, (4, 36)), (7, 72, (9, 88))] + ([(15, 150, None)] if large else [])
+    print("== scaling, 3D consolidation, amg: s per step (process wall / steps), FGMRES its per "
+          "Newton iteration, peak MB of the largest process, assembly and solve seconds")
+    print("| mesh | dofs | ranks x threads | s/step | its/Newton | peak MB | assembly s | "
+          "solves s | efficiency vs 1 rank x same threads |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n, nz, weak in meshes:
+        # the input check's memory estimate (25 kB per unknown) is conservative for amg
+        sets = base + [f"Mesh/Box subdivisions={n}, {n}, {nz}", "Mesh/Check size=false"]
+        configs = [(1, 2), (2, 1)] if n >= 15 else [(1, 1), (1, 2), (2, 1), (2, 2)]
+        one_rank = {}
+        for ranks, t in configs:
+            r = run(prm, sets, f"/tmp/bench-scaling-{ranks}x{t}", t, ranks, phases=True)
+            if ranks == 1:
+                one_rank[t] = r[0]
+            eff = f"{one_rank[t] / (2 * r[0]):.2f}" if ranks == 2 and t in one_rank else "-"
+            print(f"| {n}, {n}, {nz} | {r[3]} | {ranks} x {t} | {r[0] / r[1]:.2f} | "
+                  f"{r[4] / r[2]:.1f} | {r[5]:.0f} | {r[6]:.1f} | {r[7]:.1f} | {eff} |",
+                  flush=True)
+        if weak:
+            wn, wz = weak
+            sets = base + [f"Mesh/Box subdivisions={wn}, {wn}, {wz}"]
+            r = run(prm, sets, "/tmp/bench-scaling-weak", 1, 2, phases=True)
+            print(f"| {wn}, {wn}, {wz} (weak) | {r[3]} | 2 x 1 | {r[0] / r[1]:.2f} | "
+                  f"{r[4] / r[2]:.1f} | {r[5]:.0f} | {r[6]:.1f} | {r[7]:.1f} | "
+                  f"{one_rank[1] / r[0]:.2f} (weak: t(1 rank, N) / t(2 ranks, 2N)) |", flush=True)
 
 
 def main():
     args = sys.argv[1:]
     pairs = int(args[args.index("--pairs") + 1]) if "--pairs" in args else 3
     quick = "--quick" in args
-    solvers(quick, "--large" in args)
+    if "--no-solvers" not in args:
+        solvers(quick, "--large" in args and "--scaling" not in args)
     if "--no-threads" not in args:
         threads(pairs)
+    if "--scaling" in args:
+        scaling("--large" in args)
 
 
 if __name__ == "__main__":
