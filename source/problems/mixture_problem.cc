@@ -21,7 +21,6 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -31,29 +30,6 @@ namespace thrombosim
 {
   namespace
   {
-    /** Adds the wall time of its scope to a total (the run's profile). */
-    class PhaseClock
-    {
-    public:
-      explicit PhaseClock(double &total)
-        : total(total)
-        , start(std::chrono::steady_clock::now())
-      {}
-      ~PhaseClock()
-      {
-        total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      }
-      PhaseClock(const PhaseClock &) = delete;
-      PhaseClock &
-      operator=(const PhaseClock &) = delete;
-
-    private:
-      double                                     &total;
-      const std::chrono::steady_clock::time_point start;
-    };
-
-
-
     std::string
     share(const double seconds, const double total)
     {
@@ -189,7 +165,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::assemble(const bool with_matrix, const Vector &state, Vector &rhs)
   {
-    PhaseClock clock(summary.assembly_seconds);
+    TimerOutput::Scope clock(phases, "assembly");
     assembler.assemble(with_matrix, state, rhs, true, step_data, &jacobian);
   }
 
@@ -201,7 +177,7 @@ namespace thrombosim
   {
     try
       {
-        PhaseClock clock(summary.solve_seconds);
+        TimerOutput::Scope clock(phases, "solve");
         linear_solver.solve(jacobian, update, rhs);
       }
     catch (const dealii::ExceptionBase &e)
@@ -251,7 +227,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::commit_history()
   {
-    PhaseClock                     clock(summary.history_seconds);
+    TimerOutput::Scope             clock(phases, "history");
     double                         n_points = 0.;
     const materials::HistoryMemory memory =
       assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
@@ -358,7 +334,7 @@ namespace thrombosim
             summary.newton.push_back(hist);
             // before the commit: the reactions need the old state
             {
-              PhaseClock clock(summary.output_seconds);
+              TimerOutput::Scope clock(phases, "output");
               reports->record(solution, solution_ghosted, step_data);
             }
             commit_history();
@@ -413,7 +389,7 @@ namespace thrombosim
               }
           }
         {
-          PhaseClock clock(summary.output_seconds);
+          TimerOutput::Scope clock(phases, "output");
           checkpoint_after_step(stepper, converged, timer.wall_time());
         }
       }
@@ -430,6 +406,15 @@ namespace thrombosim
                 std::to_string(linear_solver.amg_setups()) + " AMG set-ups, " :
                 std::string()) +
              scientific(summary.wall_seconds) + " s");
+    const auto phase_seconds = phases.get_summary_data(TimerOutput::total_wall_time);
+    const auto seconds_in    = [&](const std::string &phase) {
+      const auto it = phase_seconds.find(phase);
+      return it == phase_seconds.end() ? 0. : it->second;
+    };
+    summary.assembly_seconds = seconds_in("assembly");
+    summary.solve_seconds    = seconds_in("solve");
+    summary.history_seconds  = seconds_in("history");
+    summary.output_seconds   = seconds_in("output");
     const double rest = summary.wall_seconds - summary.assembly_seconds - summary.solve_seconds -
                         summary.history_seconds - summary.output_seconds;
     log_line("time: assembly " + share(summary.assembly_seconds, summary.wall_seconds) +
@@ -446,7 +431,7 @@ namespace thrombosim
   void
   MixtureProblem<dim>::write_vtu()
   {
-    PhaseClock clock(summary.output_seconds);
+    TimerOutput::Scope clock(phases, "output");
     writer.write(position.step, solution_ghosted, step_data);
     position.vtu_step = position.step;
   }

@@ -15,6 +15,7 @@
  */
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -34,6 +35,7 @@
 #include <thrombosim/thrombosim.h>
 
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -146,6 +148,10 @@ namespace thrombosim
     std::string   history_report; // memory of the fibre history, after each commit
     std::ofstream log;
     RunSummary    summary;
+    /** The run's profile (RunSummary's *_seconds): wall time per phase, never printed. */
+    dealii::TimerOutput phases{std::cout,
+                               dealii::TimerOutput::never,
+                               dealii::TimerOutput::wall_times};
 
     /** The time of the state (and the loads at it). */
     void
