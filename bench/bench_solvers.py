@@ -15,10 +15,10 @@ prints figures and ratios.
 3. --scaling: strong and weak scaling of 3D consolidation with the amg solver at 1 and 2 MPI
    ranks x 1 and 2 threads per rank: seconds per step, FGMRES iterations per Newton
    iteration, the peak memory of the largest process, the seconds in assembly and in the
-   solves, and the parallel efficiency t(1 rank) / (2 t(2 ranks)). Meshes of about 10k and
-   100k unknowns; --large adds about 1M unknowns (one rank x 2 threads and 2 ranks x 1
-   thread only: about 17 GB and a quarter of an hour each). Weak: a mesh of twice the cells
-   (and about the same cell shape, which the AMG iterations depend on) on 2 ranks.
+   solves, and the parallel efficiency t(1 rank) / (2 t(2 ranks)). Meshes of 10k and 77k
+   unknowns, refinements of one cell shape; --large adds 0.5M and 1M unknowns (one rank x 2
+   threads and 2 ranks x 1 thread only: about 11 GB and a quarter of an hour a run at 1M).
+   Weak: a mesh of twice the cells on 2 ranks.
 
   bench/bench_solvers.py [--pairs N] [--quick] [--large] [--no-threads] [--no-solvers]
                          [--scaling]                 (binary: $THROMBOSIM_BIN)
@@ -119,8 +119,11 @@ def scaling(large):
     prm = os.path.join(REPO, "examples", "terzaghi", "terzaghi.prm")
     base = ["Time/End time=30", "Time/Initial step=10", "Time/Maximum step=10",
             "Time/Must points=", "Output/Probes=", "Linear solver/Type=amg"]
-    # (n, n, nz) boxes of 1/4 x 1/4 x 1 mm, and for the weak rows one of about twice the cells
-    meshes = [(3, 32, (4, 36)), (7, 72, (9, 88))] + ([(15, 150, None)] if large else [])
+    # (n, n, nz) boxes of 1/4 x 1/4 x 1 mm, each refinement of the same cell shape (nz = 32 n / 3:
+    # cells 2.67 times as wide as high, so that the iteration counts see the mesh size only),
+    # and for the weak rows one of about twice the cells
+    meshes = [(3, 32, (4, 36)), (6, 64, (8, 72))] + ([(12, 128, None), (15, 160, None)]
+                                                     if large else [])
     print("== scaling, 3D consolidation, amg: s per step (process wall / steps), FGMRES its per "
           "Newton iteration, peak MB of the largest process, assembly and solve seconds")
     print("| mesh | dofs | ranks x threads | s/step | its/Newton | peak MB | assembly s | "
@@ -129,7 +132,7 @@ def scaling(large):
     for n, nz, weak in meshes:
         # the input check's memory estimate (25 kB per unknown) is conservative for amg
         sets = base + [f"Mesh/Box subdivisions={n}, {n}, {nz}", "Mesh/Check size=false"]
-        configs = [(1, 2), (2, 1)] if n >= 15 else [(1, 1), (1, 2), (2, 1), (2, 2)]
+        configs = [(1, 2), (2, 1)] if n >= 12 else [(1, 1), (1, 2), (2, 1), (2, 2)]
         one_rank = {}
         for ranks, t in configs:
             r = run(prm, sets, f"/tmp/bench-scaling-{ranks}x{t}", t, ranks, phases=True)

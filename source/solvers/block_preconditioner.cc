@@ -229,6 +229,13 @@ namespace thrombosim
         list.set("null space: type", "pre-computed");
         list.set("null space: dimension", static_cast<int>(n_modes));
         list.set("null space: vectors", m.Values());
+        // The dim rows of a node are one node to ML: it aggregates nodes, not single rows
+        // (without this it mixed the components of a node across aggregates). MIS, not
+        // uncoupled, aggregation: aggregates may span the ranks. At 103k unknowns (3D
+        // consolidation, one rank) the two took 0.77x the wall time and 0.66x the memory of
+        // row-wise uncoupled aggregation at the same Krylov iterations (bench/bench_solvers.py).
+        list.set("PDE equations", static_cast<int>(d));
+        list.set("aggregation: type", "MIS");
         b->amg.initialize(*b->matrix, list);
       }
     residual.reinit(A_in.locally_owned_range_indices(), comm);

@@ -118,11 +118,36 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
   EXPECT_LT(reused, 0.5 * newton);
 }
 
+// Requirement: the same in 2D. The axisymmetric thrombus on a coarse mesh (two displacement
+// components per node, which the displacement AMG aggregates as one node), 3 days: every
+// probe and amount with the field-split AMG equals KLU's to 1e-10 of each column's largest
+// value (measured 2e-13).
+TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswerAxisymmetric)
+{
+  const fs::path    d   = scratch_directory("solvers-amg-2d");
+  const std::string prm = source_dir() + "/examples/thrombus/thrombus.prm";
+  const std::string sets =
+    " --set 'Mesh/Vessel/Thrombus radial cells=3' --set 'Mesh/Vessel/Wall radial cells=1'"
+    " --set 'Mesh/Vessel/Thrombus axial cells=4' --set 'Mesh/Vessel/Wall axial cells=2'"
+    " --set 'Time/End time=259200' --set Output/VTU=false";
+  for (const std::string type : {"klu", "amg"})
+    {
+      const auto r = run_cli("run " + prm + " -o " + (d / type).string() + sets +
+                               " --set 'Linear solver/Type=" + type + "'",
+                             d);
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  EXPECT_GT(iterations_per_solve(d / "amg"), 0.);
+  for (const std::string table : {"probes.csv", "amounts.csv"})
+    EXPECT_LT(table_difference((d / "amg" / table).string(), (d / "klu" / table).string()), 1e-10)
+      << table;
+}
+
 // Requirement: iteration counts stay bounded under mesh refinement. 3D consolidation
 // (examples/terzaghi, Q2/Q1, one 10 s step: three Newton solves) at 10k and 42k unknowns:
-// FGMRES iterations per solve to 1e-10 grow by less than 20 % (measured 18.0 and 18.7 with the
-// displacement AMG's aggregation threshold 0.02; with ML's default 1e-4 they grew by 31 %
-// from 10k to 70k unknowns).
+// FGMRES iterations per solve to 1e-10 grow by less than 20 % (measured 18.3 and 18.7 with the
+// displacement AMG's aggregation threshold 0.02 and node-wise aggregation; with ML's default
+// 1e-4 they grew by 31 % from 10k to 70k unknowns).
 TEST(LinearSolvers, FieldSplitAmgIterationsStayBoundedUnderRefinement)
 {
   const fs::path      d = scratch_directory("solvers-refinement");
