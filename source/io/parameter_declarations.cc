@@ -566,7 +566,7 @@ namespace thrombosim
       "Type",
       "auto",
       Selection("auto|direct|mumps|klu|amg|iterative"),
-      "auto: direct up to Amg above unknowns (150000), amg above them (where amg became the faster, "
+      "auto: direct up to Amg above unknowns (75000), amg above them (where amg became the faster, "
       "doc/performance.md); direct: KLU for systems below 2000 unknowns on one rank, MUMPS "
       "otherwise; mumps: "
       "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
@@ -578,7 +578,7 @@ namespace thrombosim
     declare(prm, "Max iterations", "2000", Integer(1, 1000000), "amg, iterative: iterations.");
     declare(prm,
             "Amg above",
-            "150000",
+            "75000",
             Integer(0, 2000000000),
             "auto: the number of unknowns above which amg is used instead of direct.");
     declare(prm,

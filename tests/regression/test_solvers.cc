@@ -178,13 +178,13 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 {
   using thrombosim::LinearSolver;
   using Method = LinearSolver::Settings::Method;
-  LinearSolver::Settings s; // automatic, thresholds 2000 and 150000
+  LinearSolver::Settings s; // automatic, thresholds 2000 and 75000
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 1, true), Method::klu);
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 2, true), Method::mumps);
   EXPECT_EQ(LinearSolver::resolve(s, 2001, 1, true), Method::mumps);
-  EXPECT_EQ(LinearSolver::resolve(s, 150000, 1, true), Method::mumps);
-  EXPECT_EQ(LinearSolver::resolve(s, 150001, 1, true), Method::amg);
-  EXPECT_EQ(LinearSolver::resolve(s, 150001, 1, false), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 75000, 1, true), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, true), Method::amg);
+  EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, false), Method::mumps);
   s.method = Method::direct;
   EXPECT_EQ(LinearSolver::resolve(s, 1000000, 1, true), Method::mumps);
   s.method = Method::klu;

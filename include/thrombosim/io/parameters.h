@@ -251,7 +251,7 @@ namespace thrombosim
       std::string  type           = "auto";
       double       tolerance      = 1e-10;
       unsigned int max_iterations = 2000;
-      unsigned int amg_above      = 150000; // auto: unknowns above which amg is used
+      unsigned int amg_above      = 75000; // auto: unknowns above which amg is used
       bool         amg_reuse      = true;
     } solver;
 

@@ -45,10 +45,10 @@ namespace thrombosim
       unsigned int direct_threshold = 2000;
       /**
        * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank,
-       * OpenBLAS, amg with set-up reuse: MUMPS/amg time 0.89, 0.95, 1.01 at 69k, 103k, 175k
-       * unknowns, amg's memory 0.78-0.88x MUMPS's and growing slower): amg above 150k.
+       * OpenBLAS, amg with set-up reuse and node-wise aggregation: MUMPS/amg time 0.85, 1.07,
+       * 1.39 at 25k, 69k, 175k unknowns, amg's memory 0.61x MUMPS's at 69k): amg above 75k.
        */
-      unsigned int amg_threshold = 150000;
+      unsigned int amg_threshold = 75000;
       /**
        * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
