@@ -16,8 +16,8 @@ prints figures and ratios.
    ranks x 1 and 2 threads per rank: seconds per step, FGMRES iterations per Newton
    iteration, the peak memory of the largest process, the seconds in assembly and in the
    solves, and the parallel efficiency t(1 rank) / (2 t(2 ranks)). Meshes of 10k and 77k
-   unknowns, refinements of one cell shape; --large adds 0.5M and 1M unknowns (one rank x 2
-   threads and 2 ranks x 1 thread only: about 11 GB and a quarter of an hour a run at 1M).
+   unknowns, refinements of one cell shape; --large adds 0.5M and 1M unknowns (not 2 ranks x 2
+   threads: about 11 GB and up to 9 minutes a run at 1M).
    Weak: a mesh of twice the cells on 2 ranks.
 
   bench/bench_solvers.py [--pairs N] [--quick] [--large] [--no-threads] [--no-solvers]
@@ -132,7 +132,7 @@ def scaling(large):
     for n, nz, weak in meshes:
         # the input check's memory estimate (25 kB per unknown) is conservative for amg
         sets = base + [f"Mesh/Box subdivisions={n}, {n}, {nz}", "Mesh/Check size=false"]
-        configs = [(1, 2), (2, 1)] if n >= 12 else [(1, 1), (1, 2), (2, 1), (2, 2)]
+        configs = [(1, 1), (1, 2), (2, 1)] if n >= 12 else [(1, 1), (1, 2), (2, 1), (2, 2)]
         one_rank = {}
         for ranks, t in configs:
             r = run(prm, sets, f"/tmp/bench-scaling-{ranks}x{t}", t, ranks, phases=True)
