@@ -233,7 +233,7 @@ namespace thrombosim
         // (without this it mixed the components of a node across aggregates). MIS, not
         // uncoupled, aggregation: aggregates may span the ranks. At 103k unknowns (3D
         // consolidation, one rank) the two took 0.77x the wall time and 0.66x the memory of
-        // row-wise uncoupled aggregation at the same Krylov iterations (bench/bench_solvers.py).
+        // row-wise uncoupled aggregation at the same Krylov iterations (doc/performance.md).
         list.set("PDE equations", static_cast<int>(d));
         list.set("aggregation: type", "MIS");
         b->amg.initialize(*b->matrix, list);

@@ -59,14 +59,25 @@ namespace
     return m.size() < 3 ? 0. : std::stod(m[2]) / std::stod(m[1]);
   }
 
-  /** The options of the 3D quarter thrombus on its coarsest mesh, run to @p end_time s. */
+  /** The options of the thrombus (3D quarter or axisymmetric) on its coarsest mesh, run to
+   * @p end_time s. */
   std::string
-  coarse_3d_thrombus(const int end_time)
+  coarse_thrombus(const int end_time)
   {
     return " --set 'Mesh/Vessel/Thrombus radial cells=2' --set 'Mesh/Vessel/Wall radial cells=1'"
            " --set 'Mesh/Vessel/Thrombus axial cells=4' --set 'Mesh/Vessel/Wall axial cells=2'"
            " --set 'Time/End time=" +
            std::to_string(end_time) + "' --set Output/VTU=false";
+  }
+
+  /** Every probe and amount of run @p amg equals run "klu"'s (in @p d) to 1e-10 of each
+   * column's largest value. */
+  void
+  expect_direct_answer(const fs::path &d, const std::string &amg)
+  {
+    for (const std::string table : {"probes.csv", "amounts.csv"})
+      EXPECT_LT(table_difference((d / amg / table).string(), (d / "klu" / table).string()), 1e-10)
+        << amg << " " << table;
   }
 } // namespace
 
@@ -82,7 +93,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
 {
   const fs::path    d    = scratch_directory("solvers-amg");
   const std::string prm  = source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets = coarse_3d_thrombus(691200);
+  const std::string sets = coarse_thrombus(691200);
   for (const std::string type : {"klu", "amg", "amg-fresh"})
     {
       const auto r =
@@ -95,9 +106,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
   for (const std::string amg : {"amg", "amg-fresh"})
     {
       EXPECT_GT(iterations_per_solve(d / amg), 0.);
-      for (const std::string table : {"probes.csv", "amounts.csv"})
-        EXPECT_LT(table_difference((d / amg / table).string(), (d / "klu" / table).string()), 1e-10)
-          << amg << " " << table;
+      expect_direct_answer(d, amg);
     }
   // Reuse: the hierarchies are built far less often than there are solves; without it, once
   // per solve (per Newton iteration).
@@ -118,18 +127,15 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
   EXPECT_LT(reused, 0.5 * newton);
 }
 
-// Requirement: the same in 2D. The axisymmetric thrombus on a coarse mesh (two displacement
+// Requirement: the same in 2D. The axisymmetric thrombus on its coarsest mesh (two displacement
 // components per node, which the displacement AMG aggregates as one node), 3 days: every
 // probe and amount with the field-split AMG equals KLU's to 1e-10 of each column's largest
 // value (measured 2e-13).
 TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswerAxisymmetric)
 {
-  const fs::path    d   = scratch_directory("solvers-amg-2d");
-  const std::string prm = source_dir() + "/examples/thrombus/thrombus.prm";
-  const std::string sets =
-    " --set 'Mesh/Vessel/Thrombus radial cells=3' --set 'Mesh/Vessel/Wall radial cells=1'"
-    " --set 'Mesh/Vessel/Thrombus axial cells=4' --set 'Mesh/Vessel/Wall axial cells=2'"
-    " --set 'Time/End time=259200' --set Output/VTU=false";
+  const fs::path    d    = scratch_directory("solvers-amg-2d");
+  const std::string prm  = source_dir() + "/examples/thrombus/thrombus.prm";
+  const std::string sets = coarse_thrombus(259200);
   for (const std::string type : {"klu", "amg"})
     {
       const auto r = run_cli("run " + prm + " -o " + (d / type).string() + sets +
@@ -138,9 +144,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswerAxisymmetric)
       ASSERT_EQ(r.status, 0) << r.err;
     }
   EXPECT_GT(iterations_per_solve(d / "amg"), 0.);
-  for (const std::string table : {"probes.csv", "amounts.csv"})
-    EXPECT_LT(table_difference((d / "amg" / table).string(), (d / "klu" / table).string()), 1e-10)
-      << table;
+  expect_direct_answer(d, "amg");
 }
 
 // Requirement: iteration counts stay bounded under mesh refinement. 3D consolidation
@@ -192,7 +196,7 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 
   const fs::path    d        = scratch_directory("solvers-auto");
   const std::string prm      = source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets     = coarse_3d_thrombus(86400);
+  const std::string sets     = coarse_thrombus(86400);
   const auto        auto_run = run_cli("run " + prm + " -o " + (d / "auto").string() + sets +
                                   " --set 'Linear solver/Amg above=500'",
                                 d);
