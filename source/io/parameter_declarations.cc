@@ -588,6 +588,15 @@ namespace thrombosim
             "amg: keep the multigrid hierarchies from one solve to the next while they work "
             "(rebuilt when a solve needs over 1.5 times + 2 the iterations of the first one "
             "after the last build, or fails); false: rebuilt for every solve.");
+    declare(prm,
+            "Amg displacements",
+            "p-multigrid",
+            Selection("p-multigrid|amg"),
+            "amg, Displacement degree >= 2: the displacement block's preconditioner. "
+            "p-multigrid: Chebyshev smoothing on the element around two AMG V-cycles on its "
+            "vertices' (Q1) Galerkin problem, iterations flat under refinement; amg: one AMG "
+            "V-cycle on the block itself, whose iterations grow with the mesh "
+            "(doc/performance.md). Degree 1: amg either way.");
     leave(prm);
   }
 

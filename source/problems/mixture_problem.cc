@@ -60,6 +60,7 @@ namespace thrombosim
       s.max_iterations = par.solver.max_iterations;
       s.amg_threshold  = par.solver.amg_above;
       s.amg_reuse      = par.solver.amg_reuse;
+      s.p_multigrid    = par.solver.amg_displacements == "p-multigrid";
       return s;
     }
 
@@ -185,6 +186,8 @@ namespace thrombosim
         // A singular or failed factorisation: the step is cut like any other failure.
         throw PhysicsError("the linear solver failed: " + exception_summary(e.what()));
       }
+    if (const std::string note = linear_solver.take_note(); !note.empty())
+      log_line(note);
     if (linear_solver.last_iterations() > 0 && log.is_open())
       log << "    linear solver: " << linear_solver.last_iterations() << " iterations\n";
     bcs.constraints.distribute(update);

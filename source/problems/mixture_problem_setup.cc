@@ -8,6 +8,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
 #include <deal.II/hp/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparsity_tools.h>
@@ -19,6 +20,7 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -105,7 +107,8 @@ namespace thrombosim
       layout.dim            = dim;
       layout.higher_order_u = par.fe.degree_u > 1;
       std::vector<types::global_dof_index> dofs;
-      std::set<types::global_dof_index>    seen; // nodes listed, by their first component
+      std::set<types::global_dof_index>    seen;  // nodes listed, by their first component
+      const FE_Q<dim>                      q1(1); // the p-multigrid's coarse space
       for (const auto &cell : disc.dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -120,17 +123,36 @@ namespace thrombosim
                 if (c < dim && disc.owned.is_element(dofs[i]))
                   node[shape][c] = dofs[i];
               }
+            const auto &fe       = cell->get_fe();
+            const auto &unit_pts = fe.base_element(0).get_unit_support_points();
             for (const auto &[shape, d] : node)
               if (seen.insert(d[0]).second)
                 {
                   for (unsigned int c = 0; c < dim; ++c)
                     layout.u_by_node.push_back(disc.owned.index_within_set(d[c]));
-                  const Point<dim> x = disc.mapping[0].transform_unit_to_real_cell(
-                    cell, cell->get_fe().base_element(0).get_unit_support_points()[shape]);
+                  const Point<dim> x =
+                    disc.mapping[0].transform_unit_to_real_cell(cell, unit_pts[shape]);
                   for (unsigned int c = 0; c < dim; ++c)
                     layout.u_node_points.push_back(x[c]);
+                  if (par.fe.degree_u < 2)
+                    continue;
+                  // The node's Q1 interpolation weights: FE_Q numbers the vertices first.
+                  layout.u_coarse_start.push_back(layout.u_coarse_weight.size());
+                  for (unsigned int v = 0; v < GeometryInfo<dim>::vertices_per_cell; ++v)
+                    {
+                      const double w = shape < GeometryInfo<dim>::vertices_per_cell ?
+                                         (v == shape ? 1. : 0.) :
+                                         q1.shape_value(v, unit_pts[shape]);
+                      if (std::abs(w) < 1e-12)
+                        continue;
+                      layout.u_coarse_weight.push_back(w);
+                      for (unsigned int c = 0; c < dim; ++c)
+                        layout.u_coarse_dofs.push_back(dofs[fe.component_to_system_index(c, v)]);
+                    }
                 }
           }
+      if (par.fe.degree_u >= 2)
+        layout.u_coarse_start.push_back(layout.u_coarse_weight.size());
       linear_solver.set_layout(layout);
     }
     solution.reinit(disc.owned, mpi);

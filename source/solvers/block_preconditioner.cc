@@ -16,6 +16,7 @@
 #include <Epetra_Map.h>
 #include <Epetra_MultiVector.h>
 #include <Epetra_Vector.h>
+#include <Ifpack_Chebyshev.h>
 #include <Teuchos_ParameterList.hpp>
 #include <algorithm>
 #include <string>
@@ -24,7 +25,22 @@ namespace thrombosim
 {
   using namespace dealii;
 
-  /** One field's rows, the matrix its AMG was built on, and the AMG. */
+  /**
+   * The p-multigrid level under the displacements' AMG: the vertex (Q1) space, the
+   * interpolation P into the block's space, the Galerkin matrix P^T A P with its AMG, and a
+   * Chebyshev smoother on the block.
+   */
+  struct VertexLevel
+  {
+    std::unique_ptr<Epetra_Map>            map;
+    std::unique_ptr<Epetra_CrsMatrix>      P, A;
+    TrilinosWrappers::PreconditionAMG      amg;
+    std::unique_ptr<Epetra_MultiVector>    modes, rigid_modes;
+    std::unique_ptr<Ifpack_Chebyshev>      smoother;
+    mutable std::unique_ptr<Epetra_Vector> rc, ec, t, s;
+  };
+
+  /** One field's rows, the matrix its AMG was built on, and the AMG (or the vertex level). */
   struct BlockPreconditioner::Block
   {
     unsigned int                           field = 0;
@@ -35,6 +51,7 @@ namespace thrombosim
     TrilinosWrappers::PreconditionAMG      amg;
     std::unique_ptr<Epetra_MultiVector>    modes, rigid_modes; // the AMG null space
     mutable std::unique_ptr<Epetra_Vector> r, z;
+    std::unique_ptr<VertexLevel> vertex; // the displacements' p-multigrid, if used (not amg)
   };
 
   BlockPreconditioner::BlockPreconditioner()  = default;
@@ -42,6 +59,12 @@ namespace thrombosim
 
   namespace
   {
+    /**
+     * ML's largest coarse problem for the displacements (deal.II's default too): a block of at
+     * most this many unknowns is one level, solved directly, and gets no p-multigrid around it.
+     */
+    constexpr int ml_coarse_size = 2000;
+
     /**
      * The rows of @p A whose field (by @p row_field) is @p f and their entries in the columns
      * of field @p g (by @p col_field), on @p row_map x @p col_map (the blocks' own maps, with
@@ -95,13 +118,238 @@ namespace thrombosim
         s += d[i];
       return Utilities::MPI::sum(s, comm) < 0. ? -1. : 1.;
     }
+
+    /**
+     * ML on an elasticity block @p B of @p map (dim unknowns per node, node by node, with the
+     * nodes' coordinates @p points): the rigid-body modes as its null space, node-wise MIS
+     * aggregation, @p cycles V-cycles per application. @p modes, @p rigid_modes keep the null
+     * space alive for the AMG's life.
+     */
+    void
+    initialize_elasticity_amg(TrilinosWrappers::PreconditionAMG   &amg,
+                              const Epetra_CrsMatrix              &B,
+                              const Epetra_Map                    &map,
+                              const std::vector<double>           &points,
+                              const unsigned int                   d,
+                              const bool                           higher_order,
+                              const int                            cycles,
+                              std::unique_ptr<Epetra_MultiVector> &modes,
+                              std::unique_ptr<Epetra_MultiVector> &rigid_modes)
+    {
+      const unsigned int                                n_nodes = map.NumMyElements() / d;
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic = true;
+      // ML's default threshold, 1e-4, is 40 % faster on the displacements at 70k unknowns but
+      // its Krylov iterations grow with the mesh (+31 % from 10k to 70k unknowns); 0.02
+      // keeps them within 12 % (bench/bench_solvers.py).
+      data.aggregation_threshold = 0.02;
+      // Chebyshev, four sweeps (bench/bench_solvers.py: a third fewer Krylov iterations than
+      // two at the same time).
+      data.smoother_sweeps       = 4;
+      data.higher_order_elements = higher_order;
+      // The translations as deal.II gives them (one constant mode per component); the
+      // rotations are added to ML's list below.
+      data.constant_modes.assign(d, std::vector<bool>(n_nodes * d, false));
+      for (unsigned int k = 0; k < n_nodes * d; ++k)
+        data.constant_modes[k % d][k] = true; // node by node
+      // The rigid-body modes: dim translations, then the rotations (1 in 2D, 3 in 3D).
+      Teuchos::ParameterList list;
+      data.set_parameters(list, modes, B);
+      const unsigned int n_modes = d == 3 ? 6 : 3;
+      rigid_modes                = std::make_unique<Epetra_MultiVector>(map, n_modes, true);
+      Epetra_MultiVector &m      = *rigid_modes;
+      for (unsigned int n = 0; n < n_nodes; ++n)
+        {
+          const double *x = &points[d * n];
+          for (unsigned int c = 0; c < d; ++c)
+            m[c][d * n + c] = 1.;
+          if (d == 2)
+            {
+              m[2][d * n]     = -x[1];
+              m[2][d * n + 1] = x[0];
+            }
+          else
+            {
+              m[3][d * n] = -x[1], m[3][d * n + 1] = x[0];     // about z
+              m[4][d * n + 1] = -x[2], m[4][d * n + 2] = x[1]; // about x
+              m[5][d * n] = x[2], m[5][d * n + 2] = -x[0];     // about y
+            }
+        }
+      list.set("null space: type", "pre-computed");
+      list.set("null space: dimension", static_cast<int>(n_modes));
+      list.set("null space: vectors", m.Values());
+      // The dim rows of a node are one node to ML: it aggregates nodes, not single rows
+      // (without this it mixed the components of a node across aggregates). MIS, not
+      // uncoupled, aggregation: aggregates may span the ranks. At 103k unknowns (3D
+      // consolidation, one rank) the two took 0.77x the wall time and 0.66x the memory of
+      // row-wise uncoupled aggregation at the same Krylov iterations (doc/performance.md).
+      list.set("PDE equations", static_cast<int>(d));
+      list.set("aggregation: type", "MIS");
+      list.set("cycle applications", cycles);
+      list.set("coarse: max size", ml_coarse_size);
+      amg.initialize(B, list);
+    }
+
+    /** True for the rows of @p B that hold their diagonal alone (constrained unknowns). */
+    std::vector<bool>
+    diagonal_rows(const Epetra_CrsMatrix &B)
+    {
+      std::vector<bool> fixed(B.NumMyRows(), true);
+      for (int i = 0; i < B.NumMyRows(); ++i)
+        {
+          int     n;
+          double *v;
+          int    *cols;
+          B.ExtractMyRowView(i, n, v, cols);
+          const int gi = B.RowMap().GID(i);
+          for (int j = 0; j < n && fixed[i]; ++j)
+            if (v[j] != 0. && B.ColMap().GID(cols[j]) != gi)
+              fixed[i] = false;
+        }
+      return fixed;
+    }
+
+    /**
+     * The vertex level of the displacement block @p u (rows @p map, node by node): P from the
+     * layout's Q1 weights, with the constrained unknowns kept out of the coarse space (a
+     * constrained vertex is its own coarse unknown alone, a constrained unknown receives
+     * nothing from the others), A_c = P^T A P, its AMG, and the Chebyshev smoother on @p u.
+     */
+    std::unique_ptr<VertexLevel>
+    make_vertex_level(const Epetra_CrsMatrix &u, const Epetra_Map &map, const FieldLayout &layout)
+    {
+      auto               L = std::make_unique<VertexLevel>();
+      const unsigned int d = layout.dim, n_nodes = map.NumMyElements() / d;
+      AssertThrow(layout.u_coarse_start.size() == n_nodes + 1,
+                  ExcMessage("the field layout has no vertex space"));
+      const std::vector<bool> fixed = diagonal_rows(u); // in the block's (node) order
+      // The coarse unknowns: the owned vertices' unknowns, in the block's order.
+      std::vector<int>    coarse_gids;
+      std::vector<double> coarse_points;
+      for (unsigned int n = 0; n < n_nodes; ++n)
+        if (layout.u_coarse_start[n + 1] - layout.u_coarse_start[n] == 1)
+          {
+            for (unsigned int c = 0; c < d; ++c)
+              {
+                coarse_gids.push_back(map.GID(d * n + c));
+                coarse_points.push_back(layout.u_node_points[d * n + c]);
+              }
+          }
+      L->map = std::make_unique<Epetra_Map>(
+        -1, static_cast<int>(coarse_gids.size()), coarse_gids.data(), 0, map.Comm());
+      // Whether each coarse unknown is constrained, seen from every rank that interpolates it.
+      Epetra_Vector coarse_fixed(*L->map);
+      for (int k = 0; k < L->map->NumMyElements(); ++k)
+        coarse_fixed[k] = fixed[map.LID(L->map->GID(k))] ? 1. : 0.;
+      L->P = std::make_unique<Epetra_CrsMatrix>(Copy, map, 8);
+      std::vector<int>    cols;
+      std::vector<double> vals;
+      for (unsigned int n = 0; n < n_nodes; ++n)
+        for (unsigned int c = 0; c < d; ++c)
+          {
+            const int row = map.GID(d * n + c);
+            cols.clear();
+            vals.clear();
+            if (!fixed[d * n + c])
+              for (unsigned int e = layout.u_coarse_start[n]; e < layout.u_coarse_start[n + 1]; ++e)
+                {
+                  cols.push_back(static_cast<int>(layout.u_coarse_dofs[d * e + c]));
+                  vals.push_back(layout.u_coarse_weight[e]);
+                }
+            else if (layout.u_coarse_start[n + 1] - layout.u_coarse_start[n] == 1)
+              {
+                cols.push_back(row);
+                vals.push_back(1.);
+              }
+            const int ierr = L->P->InsertGlobalValues(row,
+                                                      static_cast<int>(cols.size()),
+                                                      vals.data(),
+                                                      cols.data());
+            AssertThrow(ierr >= 0, ExcMessage("vertex level: interpolation failed"));
+          }
+      L->P->FillComplete(*L->map, map);
+      {
+        // A free unknown takes nothing from a constrained vertex.
+        Epetra_Vector col_fixed(L->P->ColMap());
+        col_fixed.Import(coarse_fixed, Epetra_Import(L->P->ColMap(), *L->map), Insert);
+        for (int i = 0; i < L->P->NumMyRows(); ++i)
+          {
+            int     n;
+            double *v;
+            int    *c;
+            L->P->ExtractMyRowView(i, n, v, c);
+            for (int j = 0; j < n; ++j)
+              if (col_fixed[c[j]] != 0. && L->P->ColMap().GID(c[j]) != map.GID(i))
+                v[j] = 0.;
+          }
+      }
+      Epetra_CrsMatrix AP(Copy, map, 0);
+      int              ierr = EpetraExt::MatrixMatrix::Multiply(u, false, *L->P, false, AP);
+      AssertThrow(ierr == 0, ExcMessage("vertex level: A P failed"));
+      L->A = std::make_unique<Epetra_CrsMatrix>(Copy, *L->map, 0);
+      ierr = EpetraExt::MatrixMatrix::Multiply(*L->P, true, AP, false, *L->A);
+      AssertThrow(ierr == 0, ExcMessage("vertex level: P^T A P failed"));
+      // Two V-cycles on the vertex problem: with one, its own iterations grow with the mesh
+      // (the u block alone, PCG to 1e-8: 9 / 9 / 11 at 10k / 69k / 0.5M unknowns; with two,
+      // 9 / 9 / 9; doc/performance.md). The vertex problem has an eighth of the unknowns.
+      initialize_elasticity_amg(
+        L->amg, *L->A, *L->map, coarse_points, d, false, 2, L->modes, L->rigid_modes);
+
+      // The smoother: Chebyshev in D^-1 A over [lambda_max / ratio, lambda_max].
+      Epetra_Vector inv_diag(map);
+      u.ExtractDiagonalCopy(inv_diag);
+      for (int i = 0; i < inv_diag.MyLength(); ++i)
+        inv_diag[i] = inv_diag[i] != 0. ? 1. / inv_diag[i] : 0.;
+      double             lambda_max = 0.;
+      const unsigned int seed       = 1;
+      ierr = Ifpack_Chebyshev::PowerMethod(u, inv_diag, 20, lambda_max, &seed);
+      AssertThrow(ierr == 0 && lambda_max > 0.,
+                  ExcMessage("vertex level: no largest eigenvalue for the smoother"));
+      L->smoother = std::make_unique<Ifpack_Chebyshev>(&u);
+      Teuchos::ParameterList list;
+      list.set("chebyshev: degree", 4);
+      list.set("chebyshev: max eigenvalue", 1.1 * lambda_max);
+      list.set("chebyshev: ratio eigenvalue", 30.);
+      list.set("chebyshev: zero starting solution", true);
+      ierr = L->smoother->SetParameters(list);
+      ierr = ierr == 0 ? L->smoother->Initialize() : ierr;
+      ierr = ierr == 0 ? L->smoother->Compute() : ierr;
+      AssertThrow(ierr == 0, ExcMessage("vertex level: smoother set-up failed"));
+      L->rc = std::make_unique<Epetra_Vector>(*L->map);
+      L->ec = std::make_unique<Epetra_Vector>(*L->map);
+      L->t  = std::make_unique<Epetra_Vector>(map);
+      L->s  = std::make_unique<Epetra_Vector>(map);
+      return L;
+    }
+
+    /** z = one p-multigrid cycle on r: smooth, correct from the vertex level, smooth. */
+    int
+    vertex_cycle(const VertexLevel      &L,
+                 const Epetra_CrsMatrix &A,
+                 const Epetra_Vector    &r,
+                 Epetra_Vector          &z)
+    {
+      int ierr = L.smoother->ApplyInverse(r, z);
+      A.Multiply(false, z, *L.t);
+      L.t->Update(1., r, -1.); // t = r - A z
+      L.P->Multiply(true, *L.t, *L.rc);
+      ierr += L.amg.trilinos_operator().ApplyInverse(*L.rc, *L.ec);
+      L.P->Multiply(false, *L.ec, *L.s);
+      z.Update(1., *L.s, 1.);
+      A.Multiply(false, z, *L.t);
+      L.t->Update(1., r, -1.);
+      ierr += L.smoother->ApplyInverse(*L.t, *L.s);
+      z.Update(1., *L.s, 1.);
+      return ierr;
+    }
   } // namespace
 
 
 
   void
   BlockPreconditioner::initialize(const TrilinosWrappers::SparseMatrix &A_in,
-                                  const FieldLayout                    &layout)
+                                  const FieldLayout                    &layout,
+                                  const bool                            p_multigrid)
   {
     matrix                       = &A_in;
     const Epetra_CrsMatrix &A    = A_in.trilinos_matrix();
@@ -179,64 +427,30 @@ namespace thrombosim
         b->sign = positive_sign(*b->matrix, comm);
         if (b->sign < 0.)
           b->matrix->Scale(-1.);
-        TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        data.elliptic = true;
-        // ML's default threshold, 1e-4, is 40 % faster on the displacements at 70k unknowns but
-        // its Krylov iterations grow with the mesh (+31 % from 10k to 70k unknowns); 0.02
-        // keeps them within 12 % (bench/bench_solvers.py).
-        data.aggregation_threshold = f == 0 ? 0.02 : 1e-4;
-        // Chebyshev, two sweeps; four on the displacements (bench/bench_solvers.py: a third
-        // fewer Krylov iterations at the same time).
-        data.smoother_sweeps = f == 0 ? 4 : 2;
-        if (f == 0)
-          {
-            data.higher_order_elements = layout.higher_order_u;
-            // The translations as deal.II gives them (one constant mode per component); the
-            // rotations are added to ML's list below.
-            data.constant_modes.assign(layout.dim, std::vector<bool>(b->local.size(), false));
-            for (unsigned int k = 0; k < b->local.size(); ++k)
-              data.constant_modes[k % layout.dim][k] = true; // node by node
-          }
         if (f != 0)
           {
+            TrilinosWrappers::PreconditionAMG::AdditionalData data;
+            data.elliptic              = true;
+            data.aggregation_threshold = 1e-4;
+            // Four Chebyshev sweeps, not two: with the displacements' p-multigrid, 16.2 instead
+            // of 18.2 Krylov iterations per solve at 69k unknowns (15.9 at 10k either way), as
+            // few as with the block solved exactly (doc/performance.md).
+            data.smoother_sweeps = 4;
             b->amg.initialize(*b->matrix, data);
-            continue;
           }
-        // The rigid-body modes: dim translations, then the rotations (1 in 2D, 3 in 3D).
-        Teuchos::ParameterList list;
-        data.set_parameters(list, b->modes, *b->matrix);
-        const unsigned int d = layout.dim, n_nodes = b->local.size() / d;
-        const unsigned int n_modes = d == 3 ? 6 : 3;
-        b->rigid_modes             = std::make_unique<Epetra_MultiVector>(*b->map, n_modes, true);
-        Epetra_MultiVector &m      = *b->rigid_modes;
-        for (unsigned int n = 0; n < n_nodes; ++n)
-          {
-            const double *x = &layout.u_node_points[d * n];
-            for (unsigned int c = 0; c < d; ++c)
-              m[c][d * n + c] = 1.;
-            if (d == 2)
-              {
-                m[2][d * n]     = -x[1];
-                m[2][d * n + 1] = x[0];
-              }
-            else
-              {
-                m[3][d * n] = -x[1], m[3][d * n + 1] = x[0];     // about z
-                m[4][d * n + 1] = -x[2], m[4][d * n + 2] = x[1]; // about x
-                m[5][d * n] = x[2], m[5][d * n + 2] = -x[0];     // about y
-              }
-          }
-        list.set("null space: type", "pre-computed");
-        list.set("null space: dimension", static_cast<int>(n_modes));
-        list.set("null space: vectors", m.Values());
-        // The dim rows of a node are one node to ML: it aggregates nodes, not single rows
-        // (without this it mixed the components of a node across aggregates). MIS, not
-        // uncoupled, aggregation: aggregates may span the ranks. At 103k unknowns (3D
-        // consolidation, one rank) the two took 0.77x the wall time and 0.66x the memory of
-        // row-wise uncoupled aggregation at the same Krylov iterations (doc/performance.md).
-        list.set("PDE equations", static_cast<int>(d));
-        list.set("aggregation: type", "MIS");
-        b->amg.initialize(*b->matrix, list);
+        else if (p_multigrid && !layout.u_coarse_start.empty() &&
+                 b->map->NumGlobalElements() > ml_coarse_size)
+          b->vertex = make_vertex_level(*b->matrix, *b->map, layout);
+        else
+          initialize_elasticity_amg(b->amg,
+                                    *b->matrix,
+                                    *b->map,
+                                    layout.u_node_points,
+                                    layout.dim,
+                                    layout.higher_order_u,
+                                    1,
+                                    b->modes,
+                                    b->rigid_modes);
       }
     residual.reinit(A_in.locally_owned_range_indices(), comm);
   }
@@ -263,7 +477,8 @@ namespace thrombosim
         const double *r = residual.trilinos_vector()[0];
         for (unsigned int k = 0; k < b->local.size(); ++k)
           (*b->r)[k] = b->sign * r[b->local[k]];
-        const int ierr = b->amg.trilinos_operator().ApplyInverse(*b->r, *b->z);
+        const int ierr = b->vertex ? vertex_cycle(*b->vertex, *b->matrix, *b->r, *b->z) :
+                                     b->amg.trilinos_operator().ApplyInverse(*b->r, *b->z);
         AssertThrow(ierr == 0, ExcMessage("AMG V-cycle failed"));
         double *x = dst.trilinos_vector()[0];
         for (unsigned int k = 0; k < b->local.size(); ++k)

@@ -115,64 +115,105 @@ namespace thrombosim
     x        = 0.;
     last_its = 0;
     one_blas_thread();
+    const unsigned int     n_ranks = Utilities::MPI::n_mpi_processes(A_in.get_mpi_communicator());
     const Settings::Method method =
-      resolve(s,
-              A_in.m(),
-              Utilities::MPI::n_mpi_processes(A_in.get_mpi_communicator()),
-              layout.n_fields > 0);
-    if (method == Settings::Method::amg)
+      amg_gave_up ? resolve(Settings{Settings::Method::direct}, A_in.m(), n_ranks, false) :
+                    resolve(s, A_in.m(), n_ranks, layout.n_fields > 0);
+    if (method == Settings::Method::amg && s.method == Settings::Method::automatic)
       {
-        AssertThrow(layout.n_fields > 0, ExcMessage("Linear solver amg: no field layout set"));
-        const auto attempt = [&](const bool fresh) {
-          if (fresh)
-            {
-              block_preconditioner = std::make_unique<BlockPreconditioner>();
-              block_preconditioner->initialize(A_in, layout);
-              amg_matrix = &A_in;
-              ++amg_builds;
-            }
-          x = 0.;
-          SolverControl control(s.max_iterations, s.tolerance * std::max(b.l2_norm(), 1e-300));
-          SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
-            control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
-          fgmres.solve(A_in, x, b, *block_preconditioner);
-          return control.last_step();
-        };
-        const auto failure = [&](const SolverControl::NoConvergence &e) {
-          return PhysicsError("the linear solver (FGMRES with the field-split AMG) did not "
-                              "converge in " +
-                              std::to_string(s.max_iterations) + " iterations (residual " +
-                              std::to_string(e.last_residual) + ")");
-        };
-        // The hierarchies of an earlier matrix (the same sparsity, other entries) still
-        // precondition a nearby one: FGMRES solves to the tolerance either way, they set only
-        // its speed.
-        bool fresh = !s.amg_reuse || amg_rebuild || !block_preconditioner || amg_matrix != &A_in;
+        // auto: where amg does not converge (the field-split AMG is not robust for every
+        // problem; doc/performance.md), the direct solver takes over for the rest of the run.
         try
           {
-            last_its = attempt(fresh);
+            solve_amg(A_in, x, b);
+            return;
           }
-        catch (const SolverControl::NoConvergence &e)
+        catch (const PhysicsError &e)
           {
-            if (fresh)
-              throw failure(e);
-            // the kept hierarchies no longer serve: build them for this matrix and retry
-            fresh = true;
-            try
-              {
-                last_its = attempt(true);
-              }
-            catch (const SolverControl::NoConvergence &e2)
-              {
-                throw failure(e2);
-              }
+            amg_gave_up = true;
+            note        = std::string(e.what()) + "; Linear solver/Type = auto: " +
+                   name(resolve(Settings{Settings::Method::direct}, A_in.m(), n_ranks, false)) +
+                   " from here on";
+            block_preconditioner.reset();
+            amg_matrix = nullptr;
+            solve(A_in, x, b);
+            return;
           }
-        if (fresh)
-          amg_fresh_its = last_its;
-        amg_rebuild = last_its > (3 * amg_fresh_its) / 2 + 2;
-        total_its += last_its;
+      }
+    if (method == Settings::Method::amg)
+      {
+        solve_amg(A_in, x, b);
         return;
       }
+    solve_other(method, A_in, x, b);
+  }
+
+
+
+  void
+  LinearSolver::solve_amg(const TrilinosWrappers::SparseMatrix &A_in,
+                          TrilinosWrappers::MPI::Vector        &x,
+                          TrilinosWrappers::MPI::Vector        &b)
+  {
+    AssertThrow(layout.n_fields > 0, ExcMessage("Linear solver amg: no field layout set"));
+    const auto attempt = [&](const bool fresh) {
+      if (fresh)
+        {
+          block_preconditioner = std::make_unique<BlockPreconditioner>();
+          block_preconditioner->initialize(A_in, layout, s.p_multigrid);
+          amg_matrix = &A_in;
+          ++amg_builds;
+        }
+      x = 0.;
+      SolverControl control(s.max_iterations, s.tolerance * std::max(b.l2_norm(), 1e-300));
+      SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
+        control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+      fgmres.solve(A_in, x, b, *block_preconditioner);
+      return control.last_step();
+    };
+    const auto failure = [&](const SolverControl::NoConvergence &e) {
+      return PhysicsError("the linear solver (FGMRES with the field-split AMG) did not "
+                          "converge in " +
+                          std::to_string(s.max_iterations) + " iterations (residual " +
+                          std::to_string(e.last_residual) + ")");
+    };
+    // The hierarchies of an earlier matrix (the same sparsity, other entries) still
+    // precondition a nearby one: FGMRES solves to the tolerance either way, they set only
+    // its speed.
+    bool fresh = !s.amg_reuse || amg_rebuild || !block_preconditioner || amg_matrix != &A_in;
+    try
+      {
+        last_its = attempt(fresh);
+      }
+    catch (const SolverControl::NoConvergence &e)
+      {
+        if (fresh)
+          throw failure(e);
+        // the kept hierarchies no longer serve: build them for this matrix and retry
+        fresh = true;
+        try
+          {
+            last_its = attempt(true);
+          }
+        catch (const SolverControl::NoConvergence &e2)
+          {
+            throw failure(e2);
+          }
+      }
+    if (fresh)
+      amg_fresh_its = last_its;
+    amg_rebuild = last_its > (3 * amg_fresh_its) / 2 + 2;
+    total_its += last_its;
+  }
+
+
+
+  void
+  LinearSolver::solve_other(const Settings::Method                method,
+                            const TrilinosWrappers::SparseMatrix &A_in,
+                            TrilinosWrappers::MPI::Vector        &x,
+                            TrilinosWrappers::MPI::Vector        &b)
+  {
     if (method != Settings::Method::iterative)
       {
         // MUMPS or KLU through Amesos, as TrilinosWrappers::SolverDirect does, but keeping

@@ -24,9 +24,12 @@ using thrombosim::testing::source_dir;
 
 namespace
 {
-  /** The largest difference between two runs' table, relative to each column's largest value. */
+  /**
+   * The largest difference between two runs' table, relative to each column's largest value
+   * (or to @p floor where that is smaller: columns that are round-off, zero in exact arithmetic).
+   */
   double
-  table_difference(const std::string &a, const std::string &b)
+  table_difference(const std::string &a, const std::string &b, const double floor = 0.)
   {
     const auto ra = read_csv_rows(a), rb = read_csv_rows(b);
     EXPECT_EQ(ra.size(), rb.size()) << a;
@@ -36,6 +39,7 @@ namespace
         double scale = 0.;
         for (const auto &r : rb)
           scale = std::max(scale, std::abs(r[j]));
+        scale = std::max(scale, floor);
         if (scale == 0.)
           continue;
         for (std::size_t i = 0; i < std::min(ra.size(), rb.size()); ++i)
@@ -82,7 +86,9 @@ namespace
 } // namespace
 
 // Requirement: the iterative solver changes how the Newton steps are solved, not what is
-// solved. The 3D quarter thrombus on its coarsest mesh to day 8 (the wall's three-field
+// solved. The 3D quarter thrombus on its coarsest mesh (963 displacement unknowns: one ML
+// level, no p-multigrid; beyond it the AMG does not converge on the thrombus, see
+// AutomaticFallsBackToDirectWhereAmgFails) to day 8 (the wall's three-field
 // element, p-tilde absent from the wall, plasmin and fibroblasts, fibre generations): every
 // probe and amount with FGMRES + field-split AMG (each solve to 1e-10 relative residual)
 // equals KLU's to 1e-10 of each column's largest value (measured 1.5e-13: Newton's last
@@ -148,30 +154,107 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswerAxisymmetric)
 }
 
 // Requirement: iteration counts stay bounded under mesh refinement. 3D consolidation
-// (examples/terzaghi, Q2/Q1, one 10 s step: three Newton solves) at 10k and 42k unknowns:
-// FGMRES iterations per solve to 1e-10 grow by less than 20 % (measured 18.3 and 18.7 with the
-// displacement AMG's aggregation threshold 0.02 and node-wise aggregation; with ML's default
-// 1e-4 they grew by 31 % from 10k to 70k unknowns).
+// (examples/terzaghi, Q2/Q1, one 10 s step: three Newton solves), FGMRES iterations per solve
+// to 1e-10: with the displacements' p-multigrid (the default) at 10k and 69k unknowns, one
+// cell shape refined twice, they grow by less than 10 % (measured 15.0 and 15.3; the scaling
+// bench, 3 steps: 15.9 at 10k and 69k, 17.9 at 1M); with one AMG V-cycle on the Q2 block (Amg
+// displacements = amg) at 10k and 42k, by less than 20 % (measured 18.3 and 18.7; 18.8 -> 24.8
+// from 10k to 1M in the bench).
 TEST(LinearSolvers, FieldSplitAmgIterationsStayBoundedUnderRefinement)
 {
-  const fs::path      d = scratch_directory("solvers-refinement");
-  std::vector<double> per_solve;
-  for (const std::string mesh : {"3, 3, 32", "5, 5, 54"})
+  const fs::path d     = scratch_directory("solvers-refinement");
+  const auto     solve = [&](const std::string &mesh, const std::string &displacements) {
+    const fs::path out = d / ("mesh-" + std::to_string(mesh[0]) + displacements);
+    const auto     r =
+      run_cli("run " + source_dir() + "/examples/terzaghi/terzaghi.prm -o " + out.string() +
+                " --set 'Mesh/Box subdivisions=" + mesh +
+                "' --set 'Time/End time=10' --set 'Time/Initial step=10' --set 'Time/Must points='"
+                    " --set Output/Probes= --set Output/VTU=false --set 'Linear solver/Type=amg'"
+                    " --set 'Linear solver/Amg displacements=" +
+                displacements + "'",
+              d);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const double its = iterations_per_solve(out);
+    std::cout << "  mesh " << mesh << ", " << displacements << ": " << its
+              << " iterations per solve" << std::endl;
+    return its;
+  };
+  const double pmg_coarse = solve("3, 3, 32", "p-multigrid"),
+               pmg_fine   = solve("6, 6, 64", "p-multigrid");
+  EXPECT_GT(pmg_coarse, 1.);
+  EXPECT_LT(pmg_fine, 1.1 * pmg_coarse);
+  const double amg_coarse = solve("3, 3, 32", "amg"), amg_fine = solve("5, 5, 54", "amg");
+  EXPECT_GT(amg_coarse, 1.);
+  EXPECT_LT(amg_fine, 1.2 * amg_coarse);
+  // The p-multigrid takes fewer iterations than the V-cycle on the Q2 block.
+  EXPECT_LT(pmg_coarse, amg_coarse);
+}
+
+// Requirement: the p-multigrid (its vertex space, the interpolation across the rank borders,
+// its coarse AMG) gives the same answer on two ranks as on one and as KLU: 3D consolidation
+// at 10k unknowns, one step, every probe to 1e-10 of its column's largest value (the lateral
+// displacements, zero in the closed form, are round-off of 1e-19 mm: to 1e-10 of 1e-8 mm;
+// measured 3e-12 and 6e-13 on the others).
+TEST(LinearSolvers, PMultigridOnTwoRanksGivesTheDirectAnswer)
+{
+  const fs::path    d     = scratch_directory("solvers-pmg-np2");
+  const std::string run   = "run " + source_dir() + "/examples/terzaghi/terzaghi.prm";
+  const std::string sets  = " --set 'Mesh/Box subdivisions=3, 3, 32' --set 'Time/End time=10' "
+                            "--set 'Time/Initial step=10' --set 'Time/Must points=' "
+                            "--set Output/VTU=false --set 'Linear solver/Type=";
+  const std::string clean = thrombosim::testing::clean_environment();
+  for (const std::string type : {"klu", "amg"})
     {
-      const fs::path out = d / ("mesh-" + std::to_string(per_solve.size()));
-      const auto     r   = run_cli(
-        "run " + source_dir() + "/examples/terzaghi/terzaghi.prm -o " + out.string() +
-          " --set 'Mesh/Box subdivisions=" + mesh +
-          "' --set 'Time/End time=10' --set 'Time/Initial step=10' --set 'Time/Must points='"
-                " --set Output/Probes= --set Output/VTU=false --set 'Linear solver/Type=amg'",
-        d);
+      const auto r = run_cli(run + " -o " + (d / type).string() + sets + type + "'", d, clean);
       ASSERT_EQ(r.status, 0) << r.err;
-      per_solve.push_back(iterations_per_solve(out));
-      std::cout << "  mesh " << mesh << ": " << per_solve.back() << " iterations per solve"
-                << std::endl;
     }
-  EXPECT_GT(per_solve[0], 1.);
-  EXPECT_LT(per_solve[1], 1.2 * per_solve[0]);
+  const auto two =
+    run_cli(run + " -o " + (d / "amg-np2").string() + sets + "amg'", d, clean + "mpirun -np 2 ");
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_NE(read_text((d / "amg-np2" / "log.txt").string()).find("2 rank(s)"), std::string::npos);
+  // The two ranks' hierarchy (MIS aggregates across the border) is as good as one rank's.
+  EXPECT_LT(iterations_per_solve(d / "amg-np2"), 1.2 * iterations_per_solve(d / "amg"));
+  for (const std::string amg : {"amg", "amg-np2"})
+    {
+      EXPECT_GT(iterations_per_solve(d / amg), 0.) << amg;
+      EXPECT_LT(table_difference((d / amg / "probes.csv").string(),
+                                 (d / "klu" / "probes.csv").string(),
+                                 1e-8),
+                1e-10)
+        << amg;
+    }
+}
+
+// Requirement: where the field-split AMG does not converge, Linear solver/Type = auto does
+// not stop the run: it says so and solves with the direct solver from then on. The 3D quarter
+// thrombus on its default mesh (8.6k unknowns, the nearly incompressible prestretched wall):
+// FGMRES with the field-split AMG does not converge on its first system (in 200 iterations
+// here; nor in 2000, with either displacement preconditioner, doc/performance.md), so with
+// the amg threshold below its size auto falls back to MUMPS, finishes the first hour, and
+// every probe equals a MUMPS run's to 1e-10. (When the AMG becomes robust here, this test
+// fails on the missing message and must move to a problem where it still is not.)
+TEST(LinearSolvers, AutomaticFallsBackToDirectWhereAmgFails)
+{
+  const fs::path    d    = scratch_directory("solvers-fallback");
+  const std::string run  = "run " + source_dir() + "/examples/thrombus/thrombus_3d.prm";
+  const std::string sets = " --set 'Time/End time=3600' --set Output/VTU=false";
+  const auto        fallback =
+    run_cli(run + " -o " + (d / "auto").string() + sets +
+              " --set 'Linear solver/Amg above=500' --set 'Linear solver/Max iterations=200'",
+            d);
+  ASSERT_EQ(fallback.status, 0) << fallback.err;
+  const auto direct =
+    run_cli(run + " -o " + (d / "mumps").string() + sets + " --set 'Linear solver/Type=mumps'", d);
+  ASSERT_EQ(direct.status, 0) << direct.err;
+  const std::string log = read_text((d / "auto" / "log.txt").string());
+  EXPECT_NE(log.find("linear solver FGMRES + field-split AMG"), std::string::npos);
+  EXPECT_NE(log.find("did not converge in 200 iterations"), std::string::npos)
+    << log.substr(0, 2000);
+  EXPECT_NE(log.find("Linear solver/Type = auto: MUMPS from here on"), std::string::npos);
+  EXPECT_EQ(log.find("step failed"), std::string::npos);
+  EXPECT_LT(table_difference((d / "auto" / "probes.csv").string(),
+                             (d / "mumps" / "probes.csv").string()),
+            1e-10);
 }
 
 // Requirement: Linear solver/Type = auto (the default) is direct below Amg above unknowns and

@@ -14,6 +14,8 @@
 #include <thrombosim/solvers/block_preconditioner.h>
 
 #include <memory>
+#include <string>
+#include <utility>
 
 class Epetra_LinearProblem;
 class Amesos_BaseSolver;
@@ -30,7 +32,8 @@ namespace thrombosim
        * mumps: MUMPS (multifrontal, distributed); klu: KLU (gathers on rank 0); direct: KLU
        * for small systems on one rank (below direct_threshold unknowns), MUMPS otherwise;
        * amg: FGMRES with one AMG per field (needs set_layout()); iterative: GMRES + ILU;
-       * automatic: direct below amg_threshold unknowns (or without a layout), amg above.
+       * automatic: direct below amg_threshold unknowns (or without a layout), amg above; if
+       * amg does not converge, the direct solver for the rest of the run.
        */
       enum class Method
       {
@@ -54,7 +57,12 @@ namespace thrombosim
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
        * of the first solve after the last build, when one fails, or for a new matrix/layout.
        */
-      bool         amg_reuse      = true;
+      bool amg_reuse = true;
+      /**
+       * amg, displacements of degree >= 2: the p-multigrid on the displacement block (Q2 ->
+       * its vertices' Q1 -> AMG), else one AMG V-cycle on it (block_preconditioner.h).
+       */
+      bool         p_multigrid    = true;
       double       tolerance      = 0.; // amg, iterative: relative to |rhs|
       unsigned int max_iterations = 0;  // amg, iterative
     };
@@ -106,6 +114,16 @@ namespace thrombosim
       return total_its;
     }
 
+    /**
+     * What the solver has to say once (empty if nothing): that automatic gave amg up for the
+     * direct solver, and why. Cleared by the call.
+     */
+    std::string
+    take_note()
+    {
+      return std::exchange(note, std::string());
+    }
+
     /** amg: how many times the hierarchies were built. */
     unsigned long
     amg_setups() const
@@ -114,6 +132,19 @@ namespace thrombosim
     }
 
   private:
+    /** FGMRES with the field-split AMG; throws PhysicsError if it does not converge. */
+    void
+    solve_amg(const dealii::TrilinosWrappers::SparseMatrix &A,
+              dealii::TrilinosWrappers::MPI::Vector        &x,
+              dealii::TrilinosWrappers::MPI::Vector        &b);
+
+    /** KLU, MUMPS or GMRES + ILU (@p method resolved). */
+    void
+    solve_other(Settings::Method                              method,
+                const dealii::TrilinosWrappers::SparseMatrix &A,
+                dealii::TrilinosWrappers::MPI::Vector        &x,
+                dealii::TrilinosWrappers::MPI::Vector        &b);
+
     const Settings s;
     /** The direct solver, its linear problem and the matrix it was set up for. */
     std::unique_ptr<Epetra_LinearProblem> direct_problem;
@@ -128,5 +159,8 @@ namespace thrombosim
     unsigned long                                 amg_builds    = 0;
     unsigned int                                  last_its      = 0;
     unsigned long                                 total_its     = 0;
+    /** automatic: amg did not converge once, the direct solver solves from then on. */
+    bool        amg_gave_up = false;
+    std::string note;
   };
 } // namespace thrombosim
