@@ -60,7 +60,7 @@ namespace thrombosim
       s.max_iterations = par.solver.max_iterations;
       s.amg_threshold  = par.solver.amg_above;
       s.amg_reuse      = par.solver.amg_reuse;
-      s.p_multigrid    = par.solver.amg_displacements == "p-multigrid";
+      s.p_multigrid    = par.solver.amg_p_multigrid;
       return s;
     }
 

@@ -136,13 +136,12 @@ namespace thrombosim
                     layout.u_node_points.push_back(x[c]);
                   if (par.fe.degree_u < 2)
                     continue;
-                  // The node's Q1 interpolation weights: FE_Q numbers the vertices first.
+                  // The node's Q1 interpolation weights (FE_Q numbers the vertices first, so
+                  // Q1's shape v is the one of vertex v; at a vertex they are exactly 1 and 0).
                   layout.u_coarse_start.push_back(layout.u_coarse_weight.size());
                   for (unsigned int v = 0; v < GeometryInfo<dim>::vertices_per_cell; ++v)
                     {
-                      const double w = shape < GeometryInfo<dim>::vertices_per_cell ?
-                                         (v == shape ? 1. : 0.) :
-                                         q1.shape_value(v, unit_pts[shape]);
+                      const double w = q1.shape_value(v, unit_pts[shape]);
                       if (std::abs(w) < 1e-12)
                         continue;
                       layout.u_coarse_weight.push_back(w);

@@ -222,12 +222,15 @@ namespace thrombosim
       const unsigned int d = layout.dim, n_nodes = map.NumMyElements() / d;
       AssertThrow(layout.u_coarse_start.size() == n_nodes + 1,
                   ExcMessage("the field layout has no vertex space"));
-      const std::vector<bool> fixed = diagonal_rows(u); // in the block's (node) order
+      const std::vector<bool> fixed     = diagonal_rows(u); // in the block's (node) order
+      const auto              is_vertex = [&](const unsigned int n) {
+        return layout.u_coarse_start[n + 1] - layout.u_coarse_start[n] == 1;
+      };
       // The coarse unknowns: the owned vertices' unknowns, in the block's order.
       std::vector<int>    coarse_gids;
       std::vector<double> coarse_points;
       for (unsigned int n = 0; n < n_nodes; ++n)
-        if (layout.u_coarse_start[n + 1] - layout.u_coarse_start[n] == 1)
+        if (is_vertex(n))
           {
             for (unsigned int c = 0; c < d; ++c)
               {
@@ -256,7 +259,7 @@ namespace thrombosim
                   cols.push_back(static_cast<int>(layout.u_coarse_dofs[d * e + c]));
                   vals.push_back(layout.u_coarse_weight[e]);
                 }
-            else if (layout.u_coarse_start[n + 1] - layout.u_coarse_start[n] == 1)
+            else if (is_vertex(n))
               {
                 cols.push_back(row);
                 vals.push_back(1.);

@@ -115,37 +115,32 @@ namespace thrombosim
     x        = 0.;
     last_its = 0;
     one_blas_thread();
-    const unsigned int     n_ranks = Utilities::MPI::n_mpi_processes(A_in.get_mpi_communicator());
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(A_in.get_mpi_communicator());
+    Settings           direct_settings = s;
+    direct_settings.method             = Settings::Method::direct;
+    const Settings::Method direct      = resolve(direct_settings, A_in.m(), n_ranks, false);
     const Settings::Method method =
-      amg_gave_up ? resolve(Settings{Settings::Method::direct}, A_in.m(), n_ranks, false) :
-                    resolve(s, A_in.m(), n_ranks, layout.n_fields > 0);
-    if (method == Settings::Method::amg && s.method == Settings::Method::automatic)
-      {
-        // auto: where amg does not converge (the field-split AMG is not robust for every
-        // problem; doc/performance.md), the direct solver takes over for the rest of the run.
-        try
-          {
-            solve_amg(A_in, x, b);
-            return;
-          }
-        catch (const PhysicsError &e)
-          {
-            amg_gave_up = true;
-            note        = std::string(e.what()) + "; Linear solver/Type = auto: " +
-                   name(resolve(Settings{Settings::Method::direct}, A_in.m(), n_ranks, false)) +
-                   " from here on";
-            block_preconditioner.reset();
-            amg_matrix = nullptr;
-            solve(A_in, x, b);
-            return;
-          }
-      }
-    if (method == Settings::Method::amg)
-      {
-        solve_amg(A_in, x, b);
-        return;
-      }
-    solve_other(method, A_in, x, b);
+      amg_gave_up ? direct : resolve(s, A_in.m(), n_ranks, layout.n_fields > 0);
+    if (method != Settings::Method::amg)
+      solve_other(method, A_in, x, b);
+    else if (s.method != Settings::Method::automatic)
+      solve_amg(A_in, x, b);
+    else
+      try
+        {
+          solve_amg(A_in, x, b);
+        }
+      catch (const PhysicsError &e)
+        {
+          // auto: where amg does not converge (the field-split AMG is not robust for every
+          // problem; doc/performance.md), the direct solver takes over for the rest of the run.
+          amg_gave_up = true;
+          note        = std::string(e.what()) + "; Linear solver/Type = auto: " + name(direct) +
+                 " from here on";
+          block_preconditioner.reset();
+          amg_matrix = nullptr;
+          solve_other(direct, A_in, x, b);
+        }
   }
 
 

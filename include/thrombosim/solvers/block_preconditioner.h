@@ -46,10 +46,9 @@ namespace thrombosim
     /**
      * The displacements' vertex (Q1) space, the coarse level of a p-multigrid under the AMG
      * (Displacement degree >= 2; empty otherwise): node n of u_by_node interpolates the
-     * vertices u_coarse_vertex[u_coarse_start[n] .. u_coarse_start[n + 1]) with the weights
-     * u_coarse_weight (Q1's shape functions at the node). A vertex lists itself alone, with
-     * weight 1. Each vertex is given by the global number of its first component's unknown,
-     * and its dim unknowns are in u_coarse_dofs (dim per entry).
+     * vertices of entries u_coarse_start[n] .. u_coarse_start[n + 1] - 1, each with its weight
+     * in u_coarse_weight (Q1's shape function at the node) and its dim unknowns' global
+     * numbers in u_coarse_dofs (dim per entry). A vertex lists itself alone, with weight 1.
      */
     std::vector<unsigned int>                    u_coarse_start;
     std::vector<dealii::types::global_dof_index> u_coarse_dofs;
