@@ -567,7 +567,9 @@ namespace thrombosim
       "auto",
       Selection("auto|direct|mumps|klu|amg|iterative"),
       "auto: direct up to Amg above unknowns (75000), amg above them (where amg became the faster, "
-      "doc/performance.md); direct: KLU for systems below 2000 unknowns on one rank, MUMPS "
+      "doc/performance.md), except with a nearly incompressible solid region (K/G >= 100: direct "
+      "at every size: amg does not converge there); the direct solver also takes "
+      "over where amg does not converge; direct: KLU for systems below 2000 unknowns on one rank, MUMPS "
       "otherwise; mumps: "
       "MUMPS, the multifrontal sparse LU, distributed over the ranks (through Trilinos "
       "Amesos); klu: KLU (Amesos; the matrix gathered on rank 0); amg: FGMRES with a "

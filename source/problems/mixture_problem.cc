@@ -45,6 +45,9 @@ namespace thrombosim
 
   namespace
   {
+    /** The solid regions' K/G from which auto does not choose amg (linear_solver_settings). */
+    constexpr double max_amg_bulk_ratio = 100.;
+
     LinearSolver::Settings
     linear_solver_settings(const Parameters &par)
     {
@@ -61,6 +64,22 @@ namespace thrombosim
       s.amg_threshold  = par.solver.amg_above;
       s.amg_reuse      = par.solver.amg_reuse;
       s.p_multigrid    = par.solver.amg_p_multigrid;
+      if (!par.mesh.solid_regions.empty())
+        {
+          // A nearly incompressible wall: on the default 3D thrombus mesh FGMRES with the
+          // field-split AMG does not converge at K/G = 100 (nor at the paper's 1e4), with
+          // either displacement preconditioner; at K/G = 10 it does (doc/performance.md). So
+          // auto takes the direct solver at every size instead of finding out.
+          const auto  &w         = par.solid_region;
+          const bool   decoupled = w.law == Parameters::SolidRegion::Law::decoupled_neo_hookean;
+          const double G         = decoupled ? w.shear_modulus : w.mu;
+          const double K         = decoupled ? w.bulk_modulus : w.lambda + 2. * w.mu / 3.;
+          if (K >= max_amg_bulk_ratio * G)
+            s.amg_unsuited =
+              "the solid region is nearly incompressible (K/G = " + scientific(K / G) +
+              " >= " + scientific(max_amg_bulk_ratio) +
+              "), where the field-split AMG does not converge";
+        }
       return s;
     }
 
@@ -277,6 +296,12 @@ namespace thrombosim
                                                       summary.n_dofs,
                                                       Utilities::MPI::n_mpi_processes(mpi),
                                                       true)));
+    {
+      const LinearSolver::Settings s = linear_solver_settings(par);
+      if (s.method == LinearSolver::Settings::Method::automatic && !s.amg_unsuited.empty() &&
+          summary.n_dofs > s.amg_threshold)
+        log_line("  Linear solver/Type = auto: direct above Amg above too: " + s.amg_unsuited);
+    }
 
     const TimeStepper::Settings ts = run_time_settings(par, curves);
     TimeStepper                 stepper(ts);

@@ -33,7 +33,9 @@ namespace thrombosim
     using Method = Settings::Method;
     Method m     = settings.method;
     if (m == Method::automatic)
-      m = has_layout && n_rows > settings.amg_threshold ? Method::amg : Method::direct;
+      m = has_layout && n_rows > settings.amg_threshold && settings.amg_unsuited.empty() ?
+            Method::amg :
+            Method::direct;
     if (m == Method::direct)
       m = n_ranks > 1 || n_rows > settings.direct_threshold ? Method::mumps : Method::klu;
     return m;

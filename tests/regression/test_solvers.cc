@@ -74,6 +74,12 @@ namespace
            std::to_string(end_time) + "' --set Output/VTU=false";
   }
 
+  /**
+   * A compressible wall (K = 1 MPa, K/G = 10) for the 3D thrombus: auto considers amg for it
+   * (not for the paper's K/G = 1e4).
+   */
+  const std::string soft_wall = " --set 'Material/Solid region/Bulk modulus=1'";
+
   /** Every probe and amount of run @p amg equals run "klu"'s (in @p d) to 1e-10 of each
    * column's largest value. */
   void
@@ -88,7 +94,7 @@ namespace
 // Requirement: the iterative solver changes how the Newton steps are solved, not what is
 // solved. The 3D quarter thrombus on its coarsest mesh (963 displacement unknowns: one ML
 // level, no p-multigrid; beyond it the AMG does not converge on the thrombus, see
-// AutomaticFallsBackToDirectWhereAmgFails) to day 8 (the wall's three-field
+// AutomaticTakesDirectForANearlyIncompressibleWall) to day 8 (the wall's three-field
 // element, p-tilde absent from the wall, plasmin and fibroblasts, fibre generations): every
 // probe and amount with FGMRES + field-split AMG (each solve to 1e-10 relative residual)
 // equals KLU's to 1e-10 of each column's largest value (measured 1.5e-13: Newton's last
@@ -226,41 +232,67 @@ TEST(LinearSolvers, PMultigridOnTwoRanksGivesTheDirectAnswer)
 }
 
 // Requirement: where the field-split AMG does not converge, Linear solver/Type = auto does
-// not stop the run: it says so and solves with the direct solver from then on. The 3D quarter
-// thrombus on its default mesh (8.6k unknowns, the nearly incompressible prestretched wall):
-// FGMRES with the field-split AMG does not converge on its first system (in 200 iterations
-// here; nor in 2000, with either displacement preconditioner, doc/performance.md), so with
-// the amg threshold below its size auto falls back to MUMPS, finishes the first hour, and
-// every probe equals a MUMPS run's to 1e-10. (When the AMG becomes robust here, this test
-// fails on the missing message and must move to a problem where it still is not.)
+// not stop the run: it says so and solves with the direct solver from then on. The 3D coarse
+// thrombus with a compressible wall (K = 1 MPa, K/G = 10, so that auto takes amg above the
+// threshold) and FGMRES allowed 3 iterations, too few for its first system: auto falls back to
+// the direct solver (KLU at this size), finishes the first day with no failed step, and every
+// probe equals a KLU run's to 1e-10.
 TEST(LinearSolvers, AutomaticFallsBackToDirectWhereAmgFails)
 {
   const fs::path    d    = scratch_directory("solvers-fallback");
   const std::string run  = "run " + source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets = " --set 'Time/End time=3600' --set Output/VTU=false";
+  const std::string sets = coarse_thrombus(86400) + soft_wall;
   const auto        fallback =
     run_cli(run + " -o " + (d / "auto").string() + sets +
-              " --set 'Linear solver/Amg above=500' --set 'Linear solver/Max iterations=200'",
+              " --set 'Linear solver/Amg above=500' --set 'Linear solver/Max iterations=3'",
             d);
   ASSERT_EQ(fallback.status, 0) << fallback.err;
   const auto direct =
-    run_cli(run + " -o " + (d / "mumps").string() + sets + " --set 'Linear solver/Type=mumps'", d);
+    run_cli(run + " -o " + (d / "klu").string() + sets + " --set 'Linear solver/Type=klu'", d);
   ASSERT_EQ(direct.status, 0) << direct.err;
   const std::string log = read_text((d / "auto" / "log.txt").string());
   EXPECT_NE(log.find("linear solver FGMRES + field-split AMG"), std::string::npos);
-  EXPECT_NE(log.find("did not converge in 200 iterations"), std::string::npos)
-    << log.substr(0, 2000);
-  EXPECT_NE(log.find("Linear solver/Type = auto: MUMPS from here on"), std::string::npos);
+  EXPECT_NE(log.find("did not converge in 3 iterations"), std::string::npos) << log.substr(0, 2000);
+  EXPECT_NE(log.find("Linear solver/Type = auto: KLU from here on"), std::string::npos);
   EXPECT_EQ(log.find("step failed"), std::string::npos);
-  EXPECT_LT(table_difference((d / "auto" / "probes.csv").string(),
-                             (d / "mumps" / "probes.csv").string()),
-            1e-10);
+  expect_direct_answer(d, "auto");
+}
+
+// Requirement: auto does not try the field-split AMG where it is known not to converge: a
+// nearly incompressible solid region (K/G >= 100; the paper's wall has 1e4, where FGMRES does
+// not converge in 2000 iterations on the default 3D thrombus mesh, doc/performance.md). The
+// 3D coarse thrombus with the paper's wall and the amg threshold below its size: the log
+// names the direct solver (KLU at this size) and why, no FGMRES solve is made, and every probe and
+// amount equals KLU's to 1e-10.
+TEST(LinearSolvers, AutomaticTakesDirectForANearlyIncompressibleWall)
+{
+  const fs::path    d    = scratch_directory("solvers-auto-wall");
+  const std::string run  = "run " + source_dir() + "/examples/thrombus/thrombus_3d.prm";
+  const std::string sets = coarse_thrombus(86400);
+  for (const std::string type : {"auto", "klu"})
+    {
+      const auto r =
+        run_cli(run + " -o " + (d / type).string() + sets + " --set 'Linear solver/Type=" + type +
+                  "' --set 'Linear solver/Amg above=500'",
+                d);
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  const std::string log = read_text((d / "auto" / "log.txt").string());
+  EXPECT_NE(log.find("linear solver KLU\n"), std::string::npos) << log.substr(0, 500);
+  EXPECT_NE(log.find("Linear solver/Type = auto: direct above Amg above too: the solid region "
+                     "is nearly incompressible (K/G = 1.000e+04 >= 1.000e+02)"),
+            std::string::npos)
+    << log.substr(0, 500);
+  EXPECT_EQ(log.find("linear iterations"), std::string::npos) << log; // no iterative solve
+  expect_direct_answer(d, "auto");
 }
 
 // Requirement: Linear solver/Type = auto (the default) is direct below Amg above unknowns and
 // amg above: KLU below 2000 on one rank, MUMPS up to the threshold or on more ranks, amg above
-// it when the problem has a field layout (else MUMPS). End to end: the 3D coarse thrombus case
-// with the threshold below its size logs the amg solver, iterates, and gives KLU's answer.
+// it when the problem has a field layout (else MUMPS) and nothing is known against it (else
+// MUMPS: AutomaticTakesDirectForANearlyIncompressibleWall). End to end: the 3D coarse thrombus
+// case with a compressible wall and the threshold below its size logs the amg solver,
+// iterates, and gives KLU's answer.
 TEST(LinearSolvers, AutomaticChoiceBySize)
 {
   using thrombosim::LinearSolver;
@@ -272,6 +304,9 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
   EXPECT_EQ(LinearSolver::resolve(s, 75000, 1, true), Method::mumps);
   EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, true), Method::amg);
   EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, false), Method::mumps);
+  s.amg_unsuited = "a nearly incompressible solid region";
+  EXPECT_EQ(LinearSolver::resolve(s, 1000000, 1, true), Method::mumps);
+  s.amg_unsuited.clear();
   s.method = Method::direct;
   EXPECT_EQ(LinearSolver::resolve(s, 1000000, 1, true), Method::mumps);
   s.method = Method::klu;
@@ -279,7 +314,7 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 
   const fs::path    d        = scratch_directory("solvers-auto");
   const std::string prm      = source_dir() + "/examples/thrombus/thrombus_3d.prm";
-  const std::string sets     = coarse_thrombus(86400);
+  const std::string sets     = coarse_thrombus(86400) + soft_wall;
   const auto        auto_run = run_cli("run " + prm + " -o " + (d / "auto").string() + sets +
                                   " --set 'Linear solver/Amg above=500'",
                                 d);

@@ -62,7 +62,12 @@ namespace thrombosim
        * amg, displacements of degree >= 2: the p-multigrid on the displacement block (Q2 ->
        * its vertices' Q1 -> AMG), else one AMG V-cycle on it (block_preconditioner.h).
        */
-      bool         p_multigrid    = true;
+      bool p_multigrid = true;
+      /**
+       * Why automatic must not choose amg whatever the size (the problem is one the field-split
+       * AMG is known not to converge on); empty: nothing against it.
+       */
+      std::string  amg_unsuited;
       double       tolerance      = 0.; // amg, iterative: relative to |rhs|
       unsigned int max_iterations = 0;  // amg, iterative
     };
