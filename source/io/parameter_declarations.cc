@@ -566,7 +566,8 @@ namespace thrombosim
       "Type",
       "auto",
       Selection("auto|direct|mumps|klu|amg|iterative"),
-      "auto: direct up to Amg above unknowns (75000), amg above them (where amg became the faster, "
+      "auto: direct up to Amg above unknowns (40000 in 3D, Amg above axisymmetric = 1000000 in "
+      "axisymmetry), amg above them (where amg becomes the faster, "
       "doc/performance.md), except with a nearly incompressible solid region (K/G >= 100: direct "
       "at every size: amg does not converge there); the direct solver also takes "
       "over where amg does not converge; direct: KLU for systems below 2000 unknowns on one rank, MUMPS "
@@ -580,9 +581,17 @@ namespace thrombosim
     declare(prm, "Max iterations", "2000", Integer(1, 1000000), "amg, iterative: iterations.");
     declare(prm,
             "Amg above",
-            "75000",
+            "40000",
             Integer(0, 2000000000),
-            "auto: the number of unknowns above which amg is used instead of direct.");
+            "auto, 3D: the number of unknowns above which amg is used instead of direct (3D "
+            "consolidation, one rank: amg/MUMPS time 1.09, 0.88, 0.82 at 25k, 42k, 69k "
+            "unknowns; doc/performance.md).");
+    declare(prm,
+            "Amg above axisymmetric",
+            "1000000",
+            Integer(0, 2000000000),
+            "auto, axisymmetric: the same for r-z meshes, where MUMPS is the faster far longer "
+            "(amg/MUMPS time 1.33, 1.27, 1.12 at 49k, 135k, 403k unknowns; doc/performance.md).");
     declare(prm,
             "Amg reuse",
             "true",

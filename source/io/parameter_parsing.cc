@@ -348,12 +348,13 @@ namespace thrombosim
   parse_linear_solver(ParameterHandler &prm, Parameters &p)
   {
     prm.enter_subsection("Linear solver");
-    p.solver.type            = prm.get("Type");
-    p.solver.tolerance       = prm.get_double("Tolerance");
-    p.solver.max_iterations  = prm.get_integer("Max iterations");
-    p.solver.amg_above       = prm.get_integer("Amg above");
-    p.solver.amg_reuse       = prm.get_bool("Amg reuse");
-    p.solver.amg_p_multigrid = prm.get("Amg displacements") == "p-multigrid";
+    p.solver.type                   = prm.get("Type");
+    p.solver.tolerance              = prm.get_double("Tolerance");
+    p.solver.max_iterations         = prm.get_integer("Max iterations");
+    p.solver.amg_above              = prm.get_integer("Amg above");
+    p.solver.amg_above_axisymmetric = prm.get_integer("Amg above axisymmetric");
+    p.solver.amg_reuse              = prm.get_bool("Amg reuse");
+    p.solver.amg_p_multigrid        = prm.get("Amg displacements") == "p-multigrid";
     prm.leave_subsection();
   }
 

@@ -61,9 +61,9 @@ namespace thrombosim
                                                           Method::automatic;
       s.tolerance      = par.solver.tolerance;
       s.max_iterations = par.solver.max_iterations;
-      s.amg_threshold  = par.solver.amg_above;
-      s.amg_reuse      = par.solver.amg_reuse;
-      s.p_multigrid    = par.solver.amg_p_multigrid;
+      s.amg_threshold = par.axisymmetric ? par.solver.amg_above_axisymmetric : par.solver.amg_above;
+      s.amg_reuse     = par.solver.amg_reuse;
+      s.p_multigrid   = par.solver.amg_p_multigrid;
       if (!par.mesh.solid_regions.empty())
         {
           // A nearly incompressible wall: on the default 3D thrombus mesh FGMRES with the

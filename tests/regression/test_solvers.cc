@@ -297,13 +297,13 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 {
   using thrombosim::LinearSolver;
   using Method = LinearSolver::Settings::Method;
-  LinearSolver::Settings s; // automatic, thresholds 2000 and 75000
+  LinearSolver::Settings s; // automatic, thresholds 2000 and 40000
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 1, true), Method::klu);
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 2, true), Method::mumps);
   EXPECT_EQ(LinearSolver::resolve(s, 2001, 1, true), Method::mumps);
-  EXPECT_EQ(LinearSolver::resolve(s, 75000, 1, true), Method::mumps);
-  EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, true), Method::amg);
-  EXPECT_EQ(LinearSolver::resolve(s, 75001, 1, false), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 40000, 1, true), Method::mumps);
+  EXPECT_EQ(LinearSolver::resolve(s, 40001, 1, true), Method::amg);
+  EXPECT_EQ(LinearSolver::resolve(s, 40001, 1, false), Method::mumps);
   s.amg_unsuited = "a nearly incompressible solid region";
   EXPECT_EQ(LinearSolver::resolve(s, 1000000, 1, true), Method::mumps);
   s.amg_unsuited.clear();
@@ -331,6 +331,34 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
   EXPECT_LT(table_difference((d / "auto" / "probes.csv").string(),
                              (d / "klu" / "probes.csv").string()),
             1e-10);
+}
+
+// Requirement: auto's threshold is per geometry: Amg above in 3D (40000), Amg above
+// axisymmetric in r-z (1000000: MUMPS is the faster far longer in 2D, doc/performance.md).
+// The axisymmetric vessel core (a compressible neo-Hookean wall, K/G = 4.7) for two seconds:
+// with Amg above = 500 the log names the direct solver, with Amg above axisymmetric = 500
+// FGMRES, which iterates and gives the direct answer to 1e-10.
+TEST(LinearSolvers, AutomaticThresholdIsPerGeometry)
+{
+  const fs::path    d    = scratch_directory("solvers-auto-axi");
+  const std::string run  = "run " + source_dir() + "/examples/vessel_core/vessel.prm";
+  const std::string sets = " --set 'Time/End time=2' --set Output/VTU=false";
+  for (const std::string which : {"3D", "axisymmetric"})
+    {
+      const std::string name = which == "3D" ? "klu" : "auto";
+      const auto        r =
+        run_cli(run + " -o " + (d / name).string() + sets + " --set 'Linear solver/Amg above" +
+                  (which == "3D" ? "" : " axisymmetric") + "=500'",
+                d);
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  EXPECT_NE(read_text((d / "klu" / "log.txt").string()).find("linear solver KLU\n"),
+            std::string::npos);
+  EXPECT_NE(
+    read_text((d / "auto" / "log.txt").string()).find("linear solver FGMRES + field-split AMG\n"),
+    std::string::npos);
+  EXPECT_GT(iterations_per_solve(d / "auto"), 0.);
+  expect_direct_answer(d, "auto");
 }
 
 // Requirement: a run says where its time went (RunSummary and the log's "time:" line, read

@@ -248,12 +248,13 @@ namespace thrombosim
 
     struct LinearSolver
     {
-      std::string  type            = "auto";
-      double       tolerance       = 1e-10;
-      unsigned int max_iterations  = 2000;
-      unsigned int amg_above       = 75000; // auto: unknowns above which amg is used
-      bool         amg_reuse       = true;
-      bool         amg_p_multigrid = true; // Amg displacements = p-multigrid (else amg)
+      std::string  type                   = "auto";
+      double       tolerance              = 1e-10;
+      unsigned int max_iterations         = 2000;
+      unsigned int amg_above              = 40000;   // auto: unknowns above which amg is used (3D)
+      unsigned int amg_above_axisymmetric = 1000000; // the same in axisymmetry
+      bool         amg_reuse              = true;
+      bool         amg_p_multigrid        = true; // Amg displacements = p-multigrid (else amg)
     } solver;
 
     std::string load_curves;

@@ -47,11 +47,12 @@ namespace thrombosim
       /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
       unsigned int direct_threshold = 2000;
       /**
-       * Where automatic turns from MUMPS to amg (bench/bench_solvers.py, 3D Q2/Q1, one rank,
-       * OpenBLAS, amg with set-up reuse and node-wise aggregation: MUMPS/amg time 0.85, 1.07,
-       * 1.39 at 25k, 69k, 175k unknowns, amg's memory 0.61x MUMPS's at 69k): amg above 75k.
+       * Where automatic turns from MUMPS to amg (farm-bench, 3D consolidation, Q2/Q1, one rank,
+       * OpenBLAS, the p-multigrid: amg/MUMPS time 1.09, 0.88, 0.82 at 25k, 42k, 69k unknowns,
+       * amg's memory 0.67x, 0.55x, 0.48x MUMPS's): amg above 40k. The caller sets it per
+       * geometry (Linear solver/Amg above, Amg above axisymmetric).
        */
-      unsigned int amg_threshold = 75000;
+      unsigned int amg_threshold = 40000;
       /**
        * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
