@@ -287,21 +287,21 @@ namespace thrombosim
     } guard{this};
     const bool restart = !restart_directory.empty();
     open_output_directory(restart);
+    const unsigned int     n_ranks = Utilities::MPI::n_mpi_processes(mpi);
+    LinearSolver::Settings solver  = linear_solver_settings(par);
+    const auto             method  = LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true);
     log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
              std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
              " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
-             std::to_string(Utilities::MPI::n_mpi_processes(mpi)) + " rank(s) x " +
+             std::to_string(n_ranks) + " rank(s) x " +
              std::to_string(MultithreadInfo::n_threads()) + " thread(s), linear solver " +
-             LinearSolver::name(LinearSolver::resolve(linear_solver_settings(par),
-                                                      summary.n_dofs,
-                                                      Utilities::MPI::n_mpi_processes(mpi),
-                                                      true)));
-    {
-      const LinearSolver::Settings s = linear_solver_settings(par);
-      if (s.method == LinearSolver::Settings::Method::automatic && !s.amg_unsuited.empty() &&
-          summary.n_dofs > s.amg_threshold)
-        log_line("  Linear solver/Type = auto: direct above Amg above too: " + s.amg_unsuited);
-    }
+             LinearSolver::name(method));
+    // Say so where only what is known against amg kept auto from it.
+    const std::string unsuited = solver.amg_unsuited;
+    solver.amg_unsuited.clear();
+    if (!unsuited.empty() && LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true) ==
+                               LinearSolver::Settings::Method::amg)
+      log_line("  Linear solver/Type = auto: direct above Amg above too: " + unsuited);
 
     const TimeStepper::Settings ts = run_time_settings(par, curves);
     TimeStepper                 stepper(ts);

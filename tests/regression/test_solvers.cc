@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -343,13 +344,12 @@ TEST(LinearSolvers, AutomaticThresholdIsPerGeometry)
   const fs::path    d    = scratch_directory("solvers-auto-axi");
   const std::string run  = "run " + source_dir() + "/examples/vessel_core/vessel.prm";
   const std::string sets = " --set 'Time/End time=2' --set Output/VTU=false";
-  for (const std::string which : {"3D", "axisymmetric"})
+  for (const auto &[name, threshold] : {std::pair<std::string, std::string>{"klu", "Amg above"},
+                                        {"auto", "Amg above axisymmetric"}})
     {
-      const std::string name = which == "3D" ? "klu" : "auto";
-      const auto        r =
-        run_cli(run + " -o " + (d / name).string() + sets + " --set 'Linear solver/Amg above" +
-                  (which == "3D" ? "" : " axisymmetric") + "=500'",
-                d);
+      const auto r = run_cli(run + " -o " + (d / name).string() + sets + " --set 'Linear solver/" +
+                               threshold + "=500'",
+                             d);
       ASSERT_EQ(r.status, 0) << r.err;
     }
   EXPECT_NE(read_text((d / "klu" / "log.txt").string()).find("linear solver KLU\n"),
