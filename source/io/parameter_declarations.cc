@@ -591,7 +591,8 @@ namespace thrombosim
             "1000000",
             Integer(0, 2000000000),
             "auto, axisymmetric: the same for r-z meshes, where MUMPS is the faster far longer "
-            "(amg/MUMPS time 1.37, 1.27, 1.12 at 49k, 135k, 403k unknowns; doc/performance.md).");
+            "(amg/MUMPS time 1.37, 1.27, 1.12, 1.01 at 49k, 135k, 403k, 951k unknowns, amg in "
+            "0.40x the memory at 951k; doc/performance.md).");
     declare(prm,
             "Amg reuse",
             "true",
