@@ -299,8 +299,9 @@ namespace thrombosim
     // Say so where only what is known against amg kept auto from it.
     const std::string unsuited = solver.amg_unsuited;
     solver.amg_unsuited.clear();
-    if (!unsuited.empty() && LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true) ==
-                               LinearSolver::Settings::Method::amg)
+    if (!unsuited.empty() && method != LinearSolver::Settings::Method::amg &&
+        LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true) ==
+          LinearSolver::Settings::Method::amg)
       log_line("  Linear solver/Type = auto: direct above Amg above too: " + unsuited);
 
     const TimeStepper::Settings ts = run_time_settings(par, curves);

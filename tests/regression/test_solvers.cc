@@ -120,6 +120,9 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
     {
       EXPECT_GT(iterations_per_solve(d / amg), 0.);
       expect_direct_answer(d, amg);
+      // amg was asked for: nothing about auto's choice is logged.
+      EXPECT_EQ(read_text((d / amg / "log.txt").string()).find("Linear solver/Type = auto"),
+                std::string::npos);
     }
   // Reuse: the hierarchies are built far less often than there are solves; without it, once
   // per solve (per Newton iteration).
