@@ -328,13 +328,15 @@ namespace thrombosim
       }
 
     // A relative mesh file is relative to the parameter file's folder; the parameters written
-    // with the results name the resolved path, so that they run from anywhere.
+    // with the results name the resolved path, so that they run from anywhere. The file's path
+    // is made absolute before its folder is taken: a bare name (case.prm) has an empty parent,
+    // which std::filesystem::absolute refuses.
     prm.enter_subsection("Mesh");
     {
       const std::filesystem::path mesh = trim(prm.get("File"));
       if (!is_text && !mesh.empty() && mesh.is_relative())
         prm.set("File",
-                (std::filesystem::absolute(std::filesystem::path(file_or_text).parent_path()) /
+                (std::filesystem::absolute(std::filesystem::path(file_or_text)).parent_path() /
                  mesh)
                   .lexically_normal()
                   .string());
