@@ -50,20 +50,9 @@ namespace
   int
   fail(const std::string &what, const int code = 1)
   {
-    // One line, whatever the message's origin (deal.II wraps its texts).
-    std::string line;
-    bool        space = false;
-    for (const char c : what)
-      if (c == '\n' || c == '\t' || c == ' ')
-        space = !line.empty();
-      else
-        {
-          if (space)
-            line += ' ';
-          line += c;
-          space = false;
-        }
-    std::cerr << "thrombosim: error: " << line << std::endl;
+    // One line, whatever the message's origin (deal.II wraps its texts), and safe on a terminal:
+    // a binary input's bytes are quoted, a long quoted value is cut (base/text.h).
+    std::cerr << "thrombosim: error: " << thrombosim::printable_line(what) << std::endl;
     return code;
   }
   /**
@@ -276,7 +265,9 @@ main(int argc, char **argv)
       if (command != "run" && command != "check" && command != "point")
         {
           if (root)
-            std::cerr << "thrombosim: unknown command '" << command << "'\n" << usage;
+            std::cerr << "thrombosim: unknown command '" << thrombosim::printable_line(command)
+                      << "'\n"
+                      << usage;
           return 2;
         }
       thrombosim::RunOptions options;

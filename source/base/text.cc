@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace thrombosim
 {
@@ -104,5 +106,81 @@ namespace thrombosim
     std::ostringstream s;
     s << std::setprecision(precision) << std::scientific << v;
     return s.str();
+  }
+
+  namespace
+  {
+    /** The length of the valid UTF-8 sequence at @p s[i] (1 to 4), or 0 if there is none. */
+    std::size_t
+    utf8_sequence(const std::string &s, const std::size_t i)
+    {
+      const auto        b = static_cast<unsigned char>(s[i]);
+      const std::size_t n = b < 0x80               ? 1 :
+                            b >= 0xf0 && b <= 0xf4 ? 4 :
+                            b >= 0xe0              ? 3 :
+                            b >= 0xc2              ? 2 :
+                                                     0;
+      if (n == 0 || i + n > s.size())
+        return 0;
+      for (std::size_t k = 1; k < n; ++k)
+        if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80)
+          return 0;
+      return n;
+    }
+  } // namespace
+
+  std::string
+  printable_line(const std::string &message, const std::size_t max_word, const std::size_t max_line)
+  {
+    // First the characters, each printable: a UTF-8 sequence or an ASCII character as it is,
+    // any other byte as \xNN; white space as a separator.
+    std::vector<std::vector<std::string>> words(1);
+    for (std::size_t i = 0; i < message.size();)
+      {
+        const auto b = static_cast<unsigned char>(message[i]);
+        if (b == ' ' || b == '\t' || b == '\n' || b == '\r')
+          {
+            if (!words.back().empty())
+              words.emplace_back();
+            ++i;
+            continue;
+          }
+        const std::size_t n = utf8_sequence(message, i);
+        if (n == 0 || b < 0x20 || b == 0x7f)
+          {
+            static const char hex[] = "0123456789abcdef";
+            words.back().push_back(std::string("\\x") + hex[b >> 4] + hex[b & 0xf]);
+            ++i;
+          }
+        else
+          {
+            words.back().push_back(message.substr(i, n));
+            i += n;
+          }
+      }
+    // Then the line: words joined by one space, a long word cut, the line cut.
+    std::string line;
+    std::size_t length = 0;
+    for (const auto &w : words)
+      {
+        if (w.empty())
+          continue;
+        std::vector<std::string> kept(w.begin(), w.begin() + std::min(w.size(), max_word));
+        if (w.size() > max_word)
+          kept.push_back("...[" + std::to_string(w.size() - max_word) + " more characters]");
+        if (!line.empty())
+          {
+            line += ' ';
+            ++length;
+          }
+        for (const auto &c : kept)
+          {
+            if (length >= max_line)
+              return line + "...[cut]";
+            line += c;
+            ++length;
+          }
+      }
+    return line;
   }
 } // namespace thrombosim

@@ -1,6 +1,7 @@
 // Unit tests of the base layer: load curves, time stepping, list parsing.
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
+#include <thrombosim/base/text.h>
 #include <thrombosim/base/time_stepper.h>
 
 #include <gtest/gtest.h>
@@ -67,4 +68,20 @@ TEST(TimeStepper, MustPointsGrowthCutback)
   tight.initial_step = tight.min_step = 0.01;
   TimeStepper t2(tight);
   EXPECT_FALSE(t2.reject());
+}
+
+// Requirement: an error message is printed as one line safe on a terminal: control bytes,
+// DEL and bytes outside valid UTF-8 quoted as \xNN, valid UTF-8 kept, white space folded, a
+// long word cut with the count of what was cut, the line bounded.
+TEST(Text, PrintableLine)
+{
+  using thrombosim::printable_line;
+  EXPECT_EQ(printable_line("a\x1b[2Jb\x07 c\x7f"), "a\\x1b[2Jb\\x07 c\\x7f");
+  EXPECT_EQ(printable_line("  one\n\ttwo  "), "one two");
+  EXPECT_EQ(printable_line("caf\xc3\xa9 \xe2\x82\xac"), "caf\xc3\xa9 \xe2\x82\xac"); // é, €
+  EXPECT_EQ(printable_line("x\xff\xc3"), "x\\xff\\xc3"); // invalid, truncated UTF-8
+  EXPECT_EQ(printable_line(std::string(130, 'y')),
+            std::string(120, 'y') + "...[10 more characters]");
+  const std::string many = printable_line(std::string(3000, 'z'), 5000, 2000);
+  EXPECT_EQ(many, std::string(2000, 'z') + "...[cut]");
 }

@@ -26,6 +26,18 @@ namespace thrombosim
   std::vector<std::string>
   words(const std::string &s);
 
+  /**
+   * @p message as one line that is safe to print on a terminal: runs of white space become one
+   * space; control bytes, DEL and bytes that are not part of valid UTF-8 are quoted as \xNN
+   * (binary input is never echoed raw); a word longer than @p max_word characters (a quoted
+   * value of 5000 characters) keeps its first part and says how much was cut; the whole line is
+   * cut at @p max_line characters.
+   */
+  std::string
+  printable_line(const std::string &message,
+                 const std::size_t  max_word = 120,
+                 const std::size_t  max_line = 2000);
+
   /** @p v in scientific notation with @p precision digits after the point (logs, messages). */
   std::string
   scientific(const double v, const int precision = 3);
