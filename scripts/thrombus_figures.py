@@ -44,7 +44,7 @@ def read_table(path):
             elif header is None:
                 header = row
             else:
-                rows.append([float(x) for x in row])
+                rows.append([float(x) if x else float("nan") for x in row])  # empty: no value
     return header, np.array(rows), comments
 
 
@@ -245,13 +245,15 @@ def write_summary(run_dir, rows):
         wr = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         wr.writeheader()
         for r in rows:
-            wr.writerow({k: f"{v:.10g}" for k, v in r.items()})
+            # A value that does not exist (no interface, no section) is an empty field.
+            wr.writerow({k: (f"{v:.10g}" if math.isfinite(v) else "") for k, v in r.items()})
     os.replace(tmp, path)
     return path
 
 
 def figure_summary(rows, fig_dir):
-    keys = [k for k in rows[0] if k != "time_days"]
+    # A column without any value (no interface in the mesh) has no panel.
+    keys = [k for k in rows[0] if k != "time_days" and any(math.isfinite(r[k]) for r in rows)]
     t = [r["time_days"] for r in rows]
     fig, axes = plt.subplots(2, (len(keys) + 1) // 2, figsize=(16, 6))
     for ax, k in zip(axes.flat, keys):

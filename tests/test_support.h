@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -186,8 +187,11 @@ end
         {
           std::vector<double> r;
           std::stringstream   ls(line);
+          // An empty field is a value that does not exist (io/tables.cc): NaN.
           for (std::string c; std::getline(ls, c, ',');)
-            r.push_back(std::stod(c));
+            r.push_back(c.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(c));
+          if (!line.empty() && line.back() == ',')
+            r.push_back(std::numeric_limits<double>::quiet_NaN());
           rows.push_back(r);
         }
     return rows;

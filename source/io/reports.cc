@@ -406,14 +406,19 @@ namespace thrombosim
     max_normal = Utilities::MPI::max(max_normal, disc.mpi);
     modulus    = Utilities::MPI::sum(modulus, disc.mpi);
     volume     = Utilities::MPI::sum(volume, disc.mpi);
+    // A mesh with solid regions but no mixture cell beside one (every cell solid, or the wall
+    // apart from the thrombus) has no interface, a vessel without mixture cells on z = 0 no
+    // section: those columns have no value (NaN, an empty field in the CSV), not a sentinel.
+    const double        none = std::numeric_limits<double>::quiet_NaN();
+    const bool          any  = max_shear > -std::numeric_limits<double>::max();
     std::vector<double> v;
     if (!par.mesh.solid_regions.empty())
       {
-        v.push_back(max_shear);
-        v.push_back(max_normal);
+        v.push_back(any ? max_shear : none);
+        v.push_back(any ? max_normal : none);
       }
     if (par.mesh.type == "vessel")
-      v.push_back(volume > 0. ? modulus / volume : 0.);
+      v.push_back(volume > 0. ? modulus / volume : none);
     return v;
   }
 

@@ -8,6 +8,7 @@
 #include <thrombosim/thrombosim.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -25,7 +26,12 @@ namespace thrombosim
     for (const auto &r : table.rows)
       {
         for (std::size_t c = 0; c < r.size(); ++c)
-          s << (c ? "," : "") << r[c] + 0.; // + 0.: no "-0"
+          {
+            s << (c ? "," : "");
+            // + 0.: no "-0"; a value that does not exist (NaN) is an empty field.
+            if (!std::isnan(r[c]))
+              s << r[c] + 0.;
+          }
         s << '\n';
       }
     return s.str();

@@ -44,7 +44,8 @@ def main():
             with open(path, "rb") as f:
                 expect(f.read(8) == b"\x89PNG\r\n\x1a\n", f"{name} is not a PNG")
     with open(os.path.join(out, "summary.csv"), newline="") as f:
-        rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        # An empty field is a value that does not exist (no collagen yet: no anisotropy).
+        rows = [{k: float(v) if v else math.nan for k, v in r.items()} for r in csv.DictReader(f)]
     columns = ["time_days", "thrombus_volume", "volume_change", "fibrin_mass", "collagen_mass",
                "mean_fibrin_fraction_midplane", "min_fibrin_fraction_midplane",
                "collagen_anisotropy_wall", "axial_permeance", "interface_max_shear",
