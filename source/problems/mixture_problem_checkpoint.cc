@@ -7,14 +7,19 @@
  */
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
+#include <thrombosim/io/checkpoint.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/problems/mixture_problem.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <iomanip>
+#include <iostream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -51,16 +56,27 @@ namespace thrombosim
           make_directory(par.output.directory);
           write_atomically(par.output.directory + "/parameters.prm", prm_text);
           // A restart continues the log; a new run starts it, and the checkpoints of an
-          // earlier run in the folder would only mislead a later --resume.
-          if (!restart)
-            {
-              std::error_code ec;
-              std::filesystem::remove_all(par.output.directory + "/checkpoints", ec);
-            }
+          // earlier run in the folder would only mislead a later --resume. Only this
+          // program's own checkpoints go; anything else in checkpoints/ stays.
+          const std::vector<std::string> kept =
+            restart ? std::vector<std::string>() :
+                      Checkpoints<dim>::remove_all_own(par.output.directory);
           log.open(par.output.directory + "/log.txt", restart ? std::ios::app : std::ios::trunc);
           if (!log)
             throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
                              "/log.txt'");
+          if (!kept.empty())
+            {
+              std::string names;
+              for (const auto &k : kept)
+                names += (names.empty() ? "" : ", ") + k;
+              const std::string what = "kept " + std::to_string(kept.size()) + " entr" +
+                                       (kept.size() == 1 ? "y" : "ies") + " of " +
+                                       par.output.directory +
+                                       "/checkpoints that are not thrombosim checkpoints: " + names;
+              log << what << std::endl;
+              std::cout << "thrombosim: " << what << std::endl;
+            }
         }
       catch (const std::exception &e)
         {
@@ -91,10 +107,24 @@ namespace thrombosim
     rs.newton      = newton.scales();
     rs.summary     = summary;
     rs.pvd_records = writer.records();
+    Timer clock;
     checkpoints->write(par.output.directory, rs, solution);
+    const double seconds = clock.wall_time();
     if (log.is_open())
-      log << "checkpoint after step " << position.step << " at t = " << step_data.time << " ("
-          << why << ")\n";
+      {
+        // What it cost: the write's wall time and the newest checkpoint's size on disk (rank
+        // 0 writes the log; the sizes of every rank's file are there).
+        std::uintmax_t  bytes = 0;
+        std::error_code ec;
+        const auto      all = Checkpoints<dim>::list(par.output.directory);
+        if (!all.empty())
+          for (const auto &e : std::filesystem::directory_iterator(all.front(), ec))
+            bytes += e.file_size(ec);
+        log << "checkpoint after step " << position.step << " at t = " << step_data.time << " ("
+            << why << "; " << std::fixed << std::setprecision(2) << seconds << " s, "
+            << std::setprecision(1) << bytes / 1e6 << " MB)" << std::defaultfloat
+            << std::setprecision(6) << '\n';
+      }
   }
 
 

@@ -85,6 +85,15 @@ namespace thrombosim
     static std::vector<std::string>
     list(const std::string &run_dir);
 
+    /**
+     * Removes this program's checkpoints (complete and interrupted) from @p run_dir/checkpoints,
+     * and the folder itself if nothing else is in it: what a new run in the folder does with
+     * an earlier run's. Returns the names of the entries that are not checkpoints of this
+     * program (a user's files), which are left as they are.
+     */
+    static std::vector<std::string>
+    remove_all_own(const std::string &run_dir);
+
   private:
     const Discretisation<dim> &disc;
     MixtureAssembler<dim>     &assembler;
