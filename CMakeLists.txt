@@ -108,7 +108,8 @@ target_compile_definitions(test_materials PRIVATE
 thrombosim_test(test_regression tests/regression/test_biphasic.cc)
 thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
-thrombosim_test(test_cli tests/regression/test_cli.cc tests/regression/test_solvers.cc)
+thrombosim_test(test_cli tests/regression/test_cli.cc tests/regression/test_solvers.cc
+  tests/regression/test_first_user.cc)
 thrombosim_test(test_point tests/unit/test_point.cc)
 thrombosim_test(test_thrombus tests/regression/test_thrombus.cc)
 thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)

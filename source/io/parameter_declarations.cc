@@ -219,8 +219,11 @@ namespace thrombosim
     declare(prm,
             "mu",
             "0.0038",
-            Double(min_shear_modulus, max_coefficient),
-            "Shear modulus mu [MPa], 1e-12 to 1e12 (Table 1).");
+            Double(0, max_coefficient),
+            "Shear modulus mu [MPa], 0 to 1e12 (Table 1). 0 is well posed where lambda or "
+            "the fibres carry every mode (a fibre-only material at a point, lambda alone in "
+            "confined compression); an FE run with mu = lambda = 0 and no fibres is refused, "
+            "and one whose stiffness is singular otherwise stops at its first step.");
     declare(prm,
             "lambda",
             "0.058",
@@ -727,7 +730,13 @@ namespace thrombosim
             "Write a checkpoint after the first step that ends this much wall time [s] after "
             "the last one; 0: not by wall time. A signal (SIGINT, SIGTERM, SIGUSR1) and a "
             "run that cannot go on always write one.");
-    declare(prm, "At must points", "false", Bool(), "Write a checkpoint at every must-point.");
+    declare(prm,
+            "At must points",
+            "true",
+            Bool(),
+            "Write a checkpoint at every must-point (stage ends, Time/Must points): with the "
+            "default Every seconds a killed run loses at most one must-point interval or 15 "
+            "minutes of work, whichever is less.");
     declare(prm,
             "Keep",
             "2",

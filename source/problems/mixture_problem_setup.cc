@@ -97,6 +97,14 @@ namespace thrombosim
   {
     make_mesh<dim>(par, tria);
     check_boundary_ids();
+    // mu = 0 is allowed (a fibre-only material at a point, or lambda alone in confined
+    // compression); with lambda = 0 too and no fibres the mixture's solid has no stiffness at
+    // all and every displacement mode is free.
+    if (par.material.mu == 0. && par.material.lambda == 0. && !par.thrombus.fibres)
+      throw InputError("Material/Ground substance: mu = lambda = 0 without fibres "
+                       "(Thrombus/Fibres = false) leaves the mixture's solid without stiffness "
+                       "(the displacement problem is singular); give mu or lambda a positive "
+                       "value, or evaluate the material at a prescribed F with thrombosim point");
     disc.distribute(par);
     {
       // The fields of the unknowns, for a field-split preconditioner.

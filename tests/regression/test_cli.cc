@@ -578,13 +578,15 @@ TEST(BadInput, MaterialRanges)
   write(d / "case.prm", small_case);
   const std::string run =
     "run " + (d / "case.prm").string() + " -o " + (d / "out").string() + " --set ";
-  for (const std::string v : {"1e308", "0", "1e-400"})
+  for (const std::string v : {"1e308", "-1", "1e-400"})
     expect_input_error(run_cli_limited(run + "\"Material/Ground substance/mu=" + v + "\"", d),
                        {"mu", v});
+  // mu = 0 alone is allowed (issue 25; test_first_user.cc); with lambda = 0 and no fibres the
+  // solid has no stiffness at all.
   expect_input_error(run_cli_limited(run + "\"Material/Ground substance/mu=0\" --set " +
                                        "\"Material/Ground substance/lambda=0\"",
                                      d),
-                     {"mu", "0"});
+                     {"Material/Ground substance", "mu = lambda = 0"});
   expect_input_error(run_cli_limited(run + "\"Material/Ground substance/lambda=1e-400\"", d),
                      {"lambda", "1e-400"});
   expect_input_error(run_cli_limited(run + "\"Material/Solid region/mu=0\"", d), {"mu", "0"});

@@ -714,9 +714,8 @@ namespace
 
 // Requirement: `thrombosim point` writes point.csv and the four per-direction tables (whose
 // comment lines give the microsphere directions of the columns, to 12 digits) and
-// parameters.prm, and prints a summary; a malformed Point/Axis entry, an unknown curve and a
-// shear modulus of 0 (outside its range; it would leave the stretches undetermined) each exit
-// 1 with one line naming the parameter.
+// parameters.prm, and prints a summary; a malformed Point/Axis entry and an unknown curve each
+// exit 1 with one line naming the parameter; a shear modulus of 0 runs.
 TEST(MaterialPoint, CommandLine)
 {
   const fs::path d = scratch("cli");
@@ -762,8 +761,12 @@ TEST(MaterialPoint, CommandLine)
                         {"Point/Axis y", "nosuch"});
   expect_one_line_error(run_cli("point " + prm + " --set \"Point/Plasmin curve=nocurve\"", d),
                         {"Point/Plasmin curve", "nocurve"});
-  expect_one_line_error(run_cli("point " + prm + " --set \"Point/Axis y=stress 0\"" +
-                                  " --set \"Material/Ground substance/mu=0\"",
-                                d),
-                        {"mu", "1e-12"}); // mu = 0 is outside its range now
+  // mu = 0 is inside its range (issue 25): lambda and the fibres stretched along x determine
+  // the two stress-free stretches, and the run ends normally.
+  const Result zero =
+    run_cli("point " + prm + " --set \"Point/Axis y=stress 0\"" +
+              " --set \"Material/Ground substance/mu=0\" -o " + (d / "zero").string(),
+            d);
+  EXPECT_EQ(zero.status, 0) << zero.err;
+  EXPECT_GT(read_csv_rows((d / "zero" / "point.csv").string()).size(), 2u);
 }

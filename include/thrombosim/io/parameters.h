@@ -284,7 +284,7 @@ namespace thrombosim
     {
       unsigned int every_steps   = 0;    // 0: not by step count
       double       every_seconds = 900.; // wall time; 0: not by wall time
-      bool         must_points   = false;
+      bool         must_points   = true;
       unsigned int keep          = 2;
     } checkpoint;
 
