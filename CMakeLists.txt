@@ -129,6 +129,13 @@ add_test(NAME fuzz_inputs
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-test --jobs 4)
 set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 900 PROCESSORS 2)
 
+# A singleton (no mpirun) starts without OpenMPI's daemon and with a session folder of its own:
+# 8 at once succeed; mpirun -np 2 unchanged (doc/performance.md, Start-up).
+add_test(NAME singleton
+  COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
+          ${CMAKE_SOURCE_DIR}/tests/scripts/test_singleton.py ${CMAKE_BINARY_DIR}/singleton-test)
+set_tests_properties(singleton PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
 

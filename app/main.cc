@@ -23,10 +23,15 @@
 #include <thrombosim/problems/material_point.h>
 #include <thrombosim/thrombosim.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <signal.h>
+#include <string>
+#include <unistd.h>
 
 namespace
 {
@@ -101,6 +106,86 @@ namespace
       if (const char *r = std::getenv(v))
         return std::atoi(r);
     return 0;
+  }
+
+  /**
+   * Removes @p folder if it holds folders only (rmdir: a file anywhere inside keeps it and
+   * its parents); true if it is gone.
+   */
+  bool
+  remove_empty_folders(const std::filesystem::path &folder)
+  {
+    std::error_code ec;
+    for (std::filesystem::directory_iterator d(folder, ec), end; !ec && d != end; d.increment(ec))
+      if (d->symlink_status(ec).type() == std::filesystem::file_type::directory)
+        remove_empty_folders(d->path());
+    return ::rmdir(folder.c_str()) == 0;
+  }
+
+  /**
+   * The session folders @p base/@p prefix PID of processes that no longer exist (killed
+   * before MPI_Finalize could remove them) are removed when they hold only folders, as
+   * OpenMPI leaves them.
+   */
+  void
+  remove_stale_session_folders(const std::string &base, const std::string &prefix)
+  {
+    std::error_code ec;
+    for (std::filesystem::directory_iterator d(base, ec), end; !ec && d != end; d.increment(ec))
+      {
+        const std::string name = d->path().filename().string();
+        if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+            name.find_first_not_of("0123456789", prefix.size()) != std::string::npos ||
+            d->symlink_status(ec).type() != std::filesystem::file_type::directory)
+          continue;
+        const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+        if (pid > 0 && pid < 1L << 30 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+          remove_empty_folders(d->path());
+      }
+  }
+
+  /**
+   * Started without a launcher (mpirun, srun), the program is an MPI singleton, and
+   * OpenMPI 4.1 forks a daemon (orted) for it at every start: 0.4-0.6 s of a `check`. An
+   * isolated singleton (MCA ess_singleton_isolated) needs none. But isolated singletons all
+   * take the same job name, so the ones running at once would share one session folder,
+   * TMPDIR/ompi.HOST.UID/jf.0/1/0, and remove it under each other (MPI_Init failed in 1
+   * of 48 checks run 8 at a time): each gets its own, TMPDIR/ompi.HOST.UID.PID (MCA
+   * orte_top_session_dir), which MPI_Finalize removes. The user's own settings of either win; under
+   * a launcher nothing is set (doc/performance.md, Start-up).
+   */
+  void
+  isolate_singleton()
+  {
+    for (const char *v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+      if (std::getenv(v) != nullptr)
+        return;
+    if (const char *isolated = std::getenv("OMPI_MCA_ess_singleton_isolated"))
+      {
+        // The user's choice; a daemon's session folders are unique already.
+        if (std::strcmp(isolated, "1") != 0 && std::strcmp(isolated, "true") != 0)
+          return;
+      }
+    else
+      ::setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+    if (std::getenv("OMPI_MCA_orte_top_session_dir") != nullptr)
+      return;
+    // Where OpenMPI puts its own: orte_tmpdir_base, else TMPDIR, TEMP, TMP, /tmp.
+    std::string base = "/tmp";
+    for (const char *v : {"OMPI_MCA_orte_tmpdir_base", "TMPDIR", "TEMP", "TMP"})
+      if (const char *b = std::getenv(v); b != nullptr && b[0] != '\0')
+        {
+          base = b;
+          break;
+        }
+    char host[256] = {};
+    if (::gethostname(host, sizeof(host) - 1) != 0 || host[0] == '\0')
+      std::strcpy(host, "localhost");
+    const std::string prefix = "ompi." + std::string(host) + "." + std::to_string(::getuid()) + ".";
+    remove_stale_session_folders(base, prefix);
+    ::setenv("OMPI_MCA_orte_top_session_dir",
+             (base + "/" + prefix + std::to_string(::getpid())).c_str(),
+             0);
   }
 
   /** The commands that need neither MPI nor the library: usage, version, the reference. */
@@ -262,8 +347,7 @@ main(int argc, char **argv)
   const int code    = without_mpi(argc, argv, handled);
   if (handled)
     return code;
-  // (OpenMPI's isolated singletons, without the orted daemon, would start faster, but
-  // several started at once collide on their session folders: a sweep's runs failed.)
+  isolate_singleton();
   std::string                              threads_error;
   const unsigned int                       threads = requested_threads(argc, argv, threads_error);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads);
