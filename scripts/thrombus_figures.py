@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 import numpy as np  # noqa: E402
 
 DAY = 86400.0
@@ -115,7 +116,7 @@ def figure6b(run_dir, fig_dir):
         polar = np.degrees(np.arccos(np.clip(d[:, 1], -1, 1)))
         azim = np.degrees(np.arctan2(d[:, 2], d[:, 0]))
         sc = ax.scatter(azim, polar, c=v, s=60, cmap="viridis")
-        fig.colorbar(sc, ax=ax, label=r"$\rho^{c,\beta}$")
+        fig.colorbar(sc, ax=ax, label=r"$\rho^{c,\beta}$ [$\mu$g/mm$^3$]")
         ax.set_title(f"{probe}: {labels[probe]}", fontsize=9)
         ax.set_xlabel("azimuth from r toward θ [deg]")
         ax.set_ylabel("angle from the axis z [deg]")
@@ -149,31 +150,96 @@ def read_vtu_fields(path, fields):
     return pts, data, cells
 
 
-def figure7(run_dir, fig_dir):
+WALL_REGION = 1   # the vessel mesh's material id of the wall (doc/thrombus.md, Set-up)
+DPI = 110
+
+
+def magnification(max_u, length):
+    """The displacement's drawing factor: the largest of 1, 2, 5 x 10^k that draws @p max_u as at
+    most 15 % of @p length, and 1 (true scale) when that is already visible."""
+    if max_u <= 0 or 0.15 * length / max_u <= 1:
+        return 1.0
+    target = 0.15 * length / max_u
+    decade = 10.0 ** math.floor(math.log10(target))
+    return next(m * decade for m in (5, 2, 1) if m * decade <= target)
+
+
+def outline(points, cells):
+    """The edges of the union of @p cells (quadrilaterals, VTK order) that belong to one cell
+    only, as point-index pairs; the VTU repeats a point in every cell, so edges are matched by
+    their reference coordinates."""
+    key = np.round(points[:, :2], 9)
+    count = {}
+    for c in cells:
+        for a, b in zip(c, c[1:] + c[:1]):
+            k = tuple(sorted((tuple(key[a]), tuple(key[b]))))
+            count.setdefault(k, [0, (a, b)])[0] += 1
+    return [ab for n, ab in count.values() if n == 1]
+
+
+def displacement_frames(run_dir):
+    """Per day of Fig. 7: reference points (r, z), u (r, z), the thrombus's and the wall's
+    quadrilaterals."""
     records = pvd_records(run_dir)
     times = np.array([t for t, _ in records])
-    fig, axes = plt.subplots(1, len(DISPLACEMENT_DAYS), figsize=(3.2 * len(DISPLACEMENT_DAYS), 4.2))
     frames = []
     for day in DISPLACEMENT_DAYS:
         i = row_at(times, day * DAY, "solution.pvd")
-        pts, data, cells = read_vtu_fields(os.path.join(run_dir, records[i][1]), ["u"])
-        frames.append((pts, np.linalg.norm(data["u"], axis=1), cells))
-    vmax = max(f[1].max() for f in frames) or 1.0
-    for ax, day, (pts, mag, cells) in zip(axes, DISPLACEMENT_DAYS, frames):
+        pts, data, cells = read_vtu_fields(os.path.join(run_dir, records[i][1]), ["u", "region"])
+        quads = [c for c in cells if len(c) == 4]
+        wall = [c for c in quads if round(float(data["region"][c[0]])) == WALL_REGION]
+        thrombus = [c for c in quads if round(float(data["region"][c[0]])) != WALL_REGION]
+        frames.append({"X": pts[:, :2], "u": data["u"][:, :2], "thrombus": thrombus,
+                       "wall": wall})
+    return frames
+
+
+def draw_figure7(run_dir):
+    """Fig. 7 as the paper draws it: |u| over the deformed thrombus (x = X + m u, the factor m
+    of magnification() shared by the panels and said in the title), the deformed wall's outline
+    and the undeformed thrombus's outline; returns (figure, m)."""
+    frames = displacement_frames(run_dir)
+    ids = [sorted({i for c in f["thrombus"] for i in c}) for f in frames]
+    mags = [np.linalg.norm(f["u"][i], axis=1) for f, i in zip(frames, ids)]
+    length = max(np.ptp(f["X"][i, 1]) for f, i in zip(frames, ids))
+    m = magnification(max(float(g.max()) for g in mags), length)
+    vmax = max(float(g.max()) for g in mags) or 1.0
+    extent = np.array([f["X"] + m * f["u"] for f in frames] + [f["X"] for f in frames])
+    lo, hi = extent.reshape(-1, 2).min(axis=0), extent.reshape(-1, 2).max(axis=0)
+    pad = 0.03 * (hi - lo)
+    fig, axes = plt.subplots(1, len(DISPLACEMENT_DAYS), figsize=(2.6 * len(DISPLACEMENT_DAYS), 5.4),
+                             dpi=DPI, sharey=True)
+    fig.subplots_adjust(bottom=0.17, top=0.87)
+    for ax, day, f in zip(axes, DISPLACEMENT_DAYS, frames):
+        x = f["X"] + m * f["u"]
         tris = []
-        for c in cells:  # quadrilateral patches, VTK order (counter-clockwise)
-            if len(c) == 4:
-                tris += [[c[0], c[1], c[2]], [c[0], c[2], c[3]]]
-        tcf = ax.tripcolor(pts[:, 0], pts[:, 1], np.array(tris), mag, shading="gouraud",
-                           vmin=0.0, vmax=vmax, cmap="magma")
+        for c in f["thrombus"]:
+            tris += [[c[0], c[1], c[2]], [c[0], c[2], c[3]]]
+        tcf = ax.tripcolor(x[:, 0], x[:, 1], np.array(tris), np.linalg.norm(f["u"], axis=1),
+                           shading="gouraud", vmin=0.0, vmax=vmax, cmap="magma")
+        ax.add_collection(LineCollection([f["X"][list(e)] for e in outline(f["X"], f["thrombus"])],
+                                         colors="0.55", linewidths=0.8, linestyles="--",
+                                         label="thrombus, undeformed"))
+        ax.add_collection(LineCollection([x[list(e)] for e in outline(f["X"], f["wall"])],
+                                         colors="black", linewidths=1.0, label="wall, deformed"))
+        ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
+        ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
         ax.set_aspect("equal")
         ax.set_title(f"{day:g} d", fontsize=10)
         ax.set_xlabel("r [mm]")
     axes[0].set_ylabel("z [mm]")
-    fig.colorbar(tcf, ax=list(axes), label="|u| [mm]", shrink=0.8)
-    fig.suptitle("Fig. 7: displacement magnitude over the r-z section")
+    fig.legend(handles=axes[0].collections[1:], loc="lower center", ncol=2, fontsize=8,
+               frameon=False)
+    fig.colorbar(tcf, ax=list(axes), label="|u| [mm] (true scale)", shrink=0.8)
+    drawn = "true scale" if m == 1 else f"displacement drawn ×{m:g}"
+    fig.suptitle(f"Fig. 7: |u| on the deformed thrombus ({drawn}), the deformed wall's outline")
+    return fig, m
+
+
+def figure7(run_dir, fig_dir):
+    fig, _ = draw_figure7(run_dir)
     path = os.path.join(fig_dir, "fig7_displacement.png")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
 
@@ -250,21 +316,49 @@ def write_summary(run_dir, rows):
     return path
 
 
-def figure_summary(rows, fig_dir):
+# The fate indicators' axis labels with their units (doc/thrombus.md defines each column).
+INDICATOR_LABELS = {
+    "thrombus_volume": "∫ J dV [mm³]",
+    "volume_change": "V / V(day 0) − 1 [–]",
+    "fibrin_mass": "∫ ρ$_r^f$ dV [µg]",
+    "collagen_mass": "∫ ρ$_r^c$ dV [µg]",
+    "mean_fibrin_fraction_midplane": "ρ$_r^f$ / ρ$_0^f$, mean [–]",
+    "min_fibrin_fraction_midplane": "ρ$_r^f$ / ρ$_0^f$, least [–]",
+    "collagen_anisotropy_wall": "(ρ$^{c,z}$ + ρ$^{c,θ}$) / 2ρ$^{c,r}$ [–]",
+    "axial_permeance": "∫ k$_{zz}$ dA [mm⁶/(N s)]",
+    "interface_max_shear": "shear traction [MPa]",
+    "interface_max_normal": "normal traction [MPa]",
+    "axial_modulus_midplane": "c$_{zzzz}$ [MPa]",
+    "axial_stiffness_section": "E A [N]",
+}
+
+
+def draw_summary(rows):
+    """The fate indicators against time, one panel per summary.csv column, each axis with its
+    unit; returns the figure."""
     keys = [k for k in rows[0] if k != "time_days"]
+    missing = [k for k in keys if k not in INDICATOR_LABELS]
+    if missing:
+        raise RuntimeError(f"summary.csv columns without a label and unit: {missing}")
     t = [r["time_days"] for r in rows]
-    fig, axes = plt.subplots(2, (len(keys) + 1) // 2, figsize=(16, 6))
+    fig, axes = plt.subplots(2, (len(keys) + 1) // 2, figsize=(17, 6.4), dpi=DPI)
     for ax, k in zip(axes.flat, keys):
         ax.plot(t, [r[k] for r in rows], "-", color="#1b9e77")
         ax.set_title(k, fontsize=9)
         ax.set_xlabel("t [days]")
+        ax.set_ylabel(INDICATOR_LABELS[k], fontsize=8)
         ax.grid(alpha=0.3)
     for ax in list(axes.flat)[len(keys):]:
         ax.axis("off")
     fig.suptitle("The thrombus's fate indicators (summary.csv)")
     fig.tight_layout()
+    return fig
+
+
+def figure_summary(rows, fig_dir):
+    fig = draw_summary(rows)
     path = os.path.join(fig_dir, "summary.png")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
 
