@@ -32,31 +32,6 @@ namespace
     return n;
   }
 
-  /** The axisymmetric column [0, 0.25] x [0, 1] as 1 x 2 quads; tags 1 mantle, 2 bottom, 3 top. */
-  const char *column_msh = R"($MeshFormat
-2.2 0 8
-$EndMeshFormat
-$Nodes
-6
-1 0 0 0
-2 0.25 0 0
-3 0.25 0.5 0
-4 0 0.5 0
-5 0.25 1 0
-6 0 1 0
-$EndNodes
-$Elements
-7
-1 1 2 2 1 1 2
-2 1 2 3 3 5 6
-3 1 2 1 4 2 3
-4 1 2 1 5 3 5
-5 1 2 0 6 4 1
-6 3 2 7 1 1 2 3 4
-7 3 2 7 1 4 3 5 6
-$EndElements
-)";
-
   const char *column_case = R"(subsection Problem
   set Geometry = axisymmetric
 end
