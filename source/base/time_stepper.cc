@@ -1,4 +1,5 @@
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
 #include <thrombosim/base/time_stepper.h>
 
 #include <algorithm>
@@ -25,7 +26,9 @@ namespace thrombosim
     if (!(s.end_time > s.start_time))
       throw InputError("Time/End time must be larger than the start time");
     if (!(s.min_step > 0. && s.min_step <= s.initial_step && s.initial_step <= s.max_step))
-      throw InputError("Time: need 0 < Minimum step <= Initial step <= Maximum step");
+      throw InputError("Time: need 0 < Minimum step (" + scientific(s.min_step) +
+                       ") <= Initial step (" + scientific(s.initial_step) + ") <= Maximum step (" +
+                       scientific(s.max_step) + ")");
     for (const Settings::Segment &g : s.segments)
       if (!(g.end > g.start && s.min_step <= g.initial_step && g.initial_step <= g.max_step))
         throw InputError("Stages: need a positive duration and Minimum step <= initial step "

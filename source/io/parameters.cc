@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +79,12 @@ namespace thrombosim
           if (with_component)
             e.component = w[1];
           e.value = parse_numbers(w[n - 1], "Boundary conditions/" + name + " value")[0];
+          // A value beyond this makes the first residual overflow (the fuzz corpus: a
+          // displacement of 1e308 mm stopped the run at t = 0 with a residual not finite).
+          if (!(std::abs(e.value) <= 1e12))
+            throw InputError("Boundary conditions/" + name + ": boundary " +
+                             std::to_string(e.boundary_id) + " value " + w[n - 1] +
+                             " is beyond 1e12 in magnitude");
           if (w.size() == n + 1)
             e.curve = w[n];
           out.push_back(e);

@@ -119,7 +119,14 @@ namespace thrombosim
     names = {"u", "p"};
     for (const auto &sol : par.solutes.list)
       names.push_back(sol.name);
-    curves.parse(par.load_curves);
+    try
+      {
+        curves.parse(par.load_curves);
+      }
+    catch (const InputError &e)
+      {
+        throw InputError(std::string("Load curves/Curves: ") + e.what());
+      }
     add_stage_curves(par, curves);
     for (const auto *list : {&par.bc.displacement,
                              &par.bc.pressure,

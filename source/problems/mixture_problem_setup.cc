@@ -16,6 +16,8 @@
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
+#include <thrombosim/base/time_stepper.h>
+#include <thrombosim/io/material_parameters.h>
 #include <thrombosim/problems/meshes.h>
 #include <thrombosim/problems/mixture_problem.h>
 
@@ -95,6 +97,13 @@ namespace thrombosim
   void
   MixtureProblem<dim>::setup()
   {
+    // The time settings are checked here, so that `thrombosim check` refuses what `run` would
+    // (the stepper's order of steps, the step-count guard), and before any file is written.
+    {
+      const TimeStepper::Settings ts = run_time_settings(par, curves);
+      const TimeStepper           stepper(ts); // refuses steps out of order
+      check_step_count(ts);
+    }
     make_mesh<dim>(par, tria);
     check_boundary_ids();
     disc.distribute(par);
