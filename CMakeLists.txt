@@ -123,7 +123,8 @@ thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
 # Checkpoints and restart: kill -9, signals, damaged and foreign checkpoints, np = 1 and 2
 # (issue 12).
 thrombosim_test(test_restart tests/regression/test_restart.cc)
-# Damaged inputs: zero crashes, zero hangs, one clear line per rejection (issue 12).
+# Damaged inputs: zero crashes, zero hangs, one clear line per rejection (issue 12); each case
+# its expected outcome, every accepted check followed by a one-step run (issue 30).
 add_test(NAME fuzz_inputs
   COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_inputs.py $<TARGET_FILE:thrombosim>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-test --jobs 4)
