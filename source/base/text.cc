@@ -114,17 +114,24 @@ namespace thrombosim
     std::size_t
     utf8_sequence(const std::string &s, const std::size_t i)
     {
+      // RFC 3629, section 4: the lead byte fixes the length and the range of the second byte
+      // (no overlong forms, no surrogates, nothing above U+10FFFF); the others are 80-BF.
       const auto        b = static_cast<unsigned char>(s[i]);
       const std::size_t n = b < 0x80               ? 1 :
+                            b >= 0xc2 && b <= 0xdf ? 2 :
+                            b >= 0xe0 && b <= 0xef ? 3 :
                             b >= 0xf0 && b <= 0xf4 ? 4 :
-                            b >= 0xe0              ? 3 :
-                            b >= 0xc2              ? 2 :
                                                      0;
       if (n == 0 || i + n > s.size())
         return 0;
+      const unsigned char lo = b == 0xe0 ? 0xa0 : b == 0xf0 ? 0x90 : 0x80;
+      const unsigned char hi = b == 0xed ? 0x9f : b == 0xf4 ? 0x8f : 0xbf;
       for (std::size_t k = 1; k < n; ++k)
-        if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80)
-          return 0;
+        {
+          const auto c = static_cast<unsigned char>(s[i + k]);
+          if (c < (k == 1 ? lo : 0x80) || c > (k == 1 ? hi : 0xbf))
+            return 0;
+        }
       return n;
     }
   } // namespace

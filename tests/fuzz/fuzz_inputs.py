@@ -33,6 +33,8 @@ Adding a case (in make_corpus, or in extra_cases for hand-written ones):
   - args: after the binary; the word OUT is replaced by the case's output folder.
   - expect: REFUSED, RUNS, EITHER (refused or ran), or ANY (refused, ran or stopped).
   - words: what a refusal must name; the parameter file at least. A tuple: any one of its words.
+  - after: a function of the case's folder, called once the case has run: None, or what is
+    wrong there (a user's file the run removed).
   - cwd: the working directory (default: the case's own folder), e.g. a folder holding a mesh
     that the parameter file names without a path; files a case needs are written by
     make_corpus before the cases run (case_dir(work, len(cases)) is the folder of the case
@@ -77,8 +79,10 @@ SHORT = ["--set", "Time/End time=2", "--set", "Time/Maximum steps=100", "--set",
 
 
 class Case:
-    def __init__(self, name, args, expect, words=(), cwd=None):
+    def __init__(self, name, args, expect, words=(), cwd=None, after=None):
         self.name, self.args, self.expect, self.words, self.cwd = name, args, expect, words, cwd
+        # after(folder): None, or what is wrong with the case's folder once it has run
+        self.after = after
         self.index = None  # set by main(): the case's folder is case_dir(index)
 
 
@@ -352,6 +356,14 @@ def make_corpus(binary, source, work):
         p = os.path.join(corpus, "gmsh-%02d.prm" % k)
         write(p, GMSH_CASE.format(mesh=mesh))
         cases.append(Case(p, ["check", p], expect, [(p, mesh)]))
+        # The same from the case's own folder, named without a folder, as most people type it
+        # (issue 25: every Gmsh case ended with exit 4 this way).
+        folder = case_dir(work, len(cases))
+        os.makedirs(folder)
+        write(os.path.join(folder, "mesh.msh"), content)
+        write(os.path.join(folder, "case.prm"), GMSH_CASE.format(mesh="mesh.msh"))
+        cases.append(Case("gmsh-%02d by its bare name" % k, ["check", "case.prm"], expect,
+                          [("case.prm", "mesh.msh")]))
     # Files that are not parameter files.
     special = {
         "empty.prm": b"",
@@ -368,6 +380,12 @@ def make_corpus(binary, source, work):
         p = os.path.join(corpus, name)
         write(p, content)
         cases.append(Case(p, ["check", p], REFUSED, [p]))
+    # Binary input named without a folder: refused, its bytes quoted (one_line_error).
+    folder = case_dir(work, len(cases))
+    os.makedirs(folder)
+    write(os.path.join(folder, "binary.prm"), special["binary.prm"])
+    cases.append(Case("binary.prm by its bare name", ["check", "binary.prm"], REFUSED,
+                      ["binary.prm"]))
     missing = os.path.join(corpus, "does-not-exist.prm")
     cases.append(Case(missing, ["check", missing], REFUSED, [missing]))
     folder = os.path.join(corpus, "a-folder.prm")
@@ -420,7 +438,21 @@ def make_corpus(binary, source, work):
             write(os.path.join(folder, "file"), "not a folder")
             out = os.path.join(folder, out)
         cases.append(Case("-o " + out, ["run", slab, "-o", out] + SHORT, REFUSED, [out]))
+    # An output folder whose checkpoints/ holds the user's own file: a fresh run keeps it
+    # (issue 25: the run removed checkpoints/ whole).
+    folder = case_dir(work, len(cases))
+    os.makedirs(os.path.join(folder, "out", "checkpoints"))
+    write(os.path.join(folder, "out", "checkpoints", "mydata.txt"), "mine\n")
+    cases.append(Case("-o OUT with the user's OUT/checkpoints/mydata.txt",
+                      ["run", slab, "-o", OUT] + SHORT, RUNS, [slab], after=user_file_kept))
     return cases + extra_cases(source, work)
+
+
+def user_file_kept(folder):
+    p = os.path.join(folder, "out", "checkpoints", "mydata.txt")
+    if not os.path.isfile(p) or open(p).read() != "mine\n":
+        return "the run removed or changed the user's " + p
+    return None
 
 
 def extra_cases(source, work):
@@ -466,6 +498,10 @@ def one_line_error(err, words):
     lines = err.split("\n")
     if len(lines) != 1 or not lines[0].startswith("thrombosim: error: "):
         return "not one 'thrombosim: error:' line: " + err[:500]
+    # Safe on a terminal (issue 25): no control byte, DEL or invalid UTF-8 (decoded as U+FFFD)
+    # of the input echoed raw; such bytes are quoted as \xNN.
+    if any(ord(c) < 0x20 or ord(c) == 0x7f or c == "\ufffd" for c in lines[0]):
+        return "bytes not quoted: " + ascii(lines[0][:300])
     for w in words:
         alternatives = w if isinstance(w, tuple) else (w,)
         if not any(a in err for a in alternatives):
@@ -485,7 +521,13 @@ def execute(binary, args, cwd, limit, env=None):
 
 def run_case(binary, work, case):
     """(outcome, detail): outcome is refused, ran or stopped, or a failure (crash, hang, bad
-    message, check/run disagree)."""
+    message, check/run disagree, or what the case's own after() finds wrong)."""
+    outcome, detail = run_case_alone(binary, work, case)
+    problem = case.after(case_dir(work, case.index)) if case.after else None
+    return ("folder damaged", problem) if problem else (outcome, detail)
+
+
+def run_case_alone(binary, work, case):
     folder = case_dir(work, case.index)
     out = os.path.join(folder, "out")
     args = [out if a == OUT else a for a in case.args]
@@ -574,7 +616,7 @@ def main():
         len(cases), sum(c.expect == REFUSED for c in cases), sum(c.expect == RUNS for c in cases),
         sum(c.expect not in (REFUSED, RUNS) for c in cases)))
     for outcome in ["refused", "ran", "stopped", "bad message", "check/run disagree", "crash",
-                    "hang"]:
+                    "hang", "folder damaged"]:
         print("  %-18s %d" % (outcome, counts.get(outcome, 0)))
     for p in problems:
         print(p)

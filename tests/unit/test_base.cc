@@ -85,3 +85,15 @@ TEST(Text, PrintableLine)
   const std::string many = printable_line(std::string(3000, 'z'), 5000, 2000);
   EXPECT_EQ(many, std::string(2000, 'z') + "...[cut]");
 }
+
+// Requirement: only well-formed UTF-8 (RFC 3629) passes unquoted: overlong forms, surrogates,
+// code points above U+10FFFF and the lead bytes F5-FF are quoted byte by byte.
+TEST(Text, PrintableLineRejectsMalformedUtf8)
+{
+  using thrombosim::printable_line;
+  EXPECT_EQ(printable_line("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");          // overlong '/'
+  EXPECT_EQ(printable_line("\xed\xa0\x80"), "\\xed\\xa0\\x80");          // a surrogate
+  EXPECT_EQ(printable_line("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80"); // above U+10FFFF
+  EXPECT_EQ(printable_line("\xf8\x88\x80"), "\\xf8\\x88\\x80");          // no such lead byte
+  EXPECT_EQ(printable_line("\xf0\x9f\x98\x80"), "\xf0\x9f\x98\x80");     // U+1F600 stays
+}
