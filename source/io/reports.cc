@@ -89,7 +89,7 @@ namespace thrombosim
             physics::PointEvaluation e;
             assembler.evaluate_point(v[0],
                                      g[0],
-                                     std::max(x[0], 1e-12),
+                                     std::max(x[0], 0.), // the axis: embed_gradient's limit
                                      nullptr,
                                      0.,
                                      0.,

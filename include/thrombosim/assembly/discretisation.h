@@ -80,7 +80,10 @@ namespace thrombosim
     }
   };
 
-  /** The 3x3 gradient of a dim-vector field, with the hoop term u_r/R in axisymmetry. */
+  /**
+   * The 3x3 gradient of a dim-vector field, with the hoop term u_r/R in axisymmetry. On the
+   * axis (R = 0, where u_r = 0 is constrained) the hoop term is its limit, du_r/dr.
+   */
   template <int dim>
   dealii::Tensor<2, 3>
   embed_gradient(const dealii::Tensor<2, dim> &grad,
@@ -93,7 +96,7 @@ namespace thrombosim
       for (unsigned int b = 0; b < dim; ++b)
         G[a][b] = grad[a][b];
     if (axisymmetric)
-      G[2][2] = value[0] / R;
+      G[2][2] = R > 0. ? value[0] / R : grad[0][0];
     return G;
   }
 
