@@ -213,41 +213,88 @@ TEST(OcclusiveThrombus, Compaction)
 }
 
 // Requirement (issue 11 item 5, in small): the 3D quarter segment (thrombus_3d.prm) is the
-// axisymmetric problem. On the coarsest mesh of both (2 + 1 radial, 4 + 2 axial cells) to
-// day 8, the mid-plane probes at r = 0, 0.3, 0.55 mm agree in c^pl to 1e-6 of the blood value
-// and in rho_f to 1e-3 of rho_0 (measured 1e-8 and 5e-5 at day 7; the meshes differ, so this is
-// a discretisation difference), and no fibroblast or collagen is anywhere before day 7 in
-// either. The 1 % agreement of the fibroblast front on days 14-56 needs 12 radial cells
-// (bench/thrombus_3d_agreement.py: 0.63 % at most, a 37-min 3D run; doc/thrombus.md).
+// axisymmetric problem, its mechanics included. Both on 4 + 1 radial cells (uniform: the 3D
+// core is 2 x 2 cells, the quarter circle 4 chords) and 2 + 1 axial cells, with the same steps
+// and reaction rule, to day 8. Compared, after the stages (day 0) and at day 7: the thrombus's
+// volume change; at r = 0, 0.3 and 0.55 mm on the mid-plane and at z = 1.5 mm the radial and
+// axial displacement and J; c^pl at 3 h, rho_f at day 7, and the fibroblasts near the wall at
+// day 8, a day after they enter. Each tolerance is 2-3 times the largest difference measured
+// between the two on these meshes (the 3D chords hold 2.6 % less cross-section than the circle;
+// doc/thrombus.md, "Axisymmetric and 3D quarter"): volume change 3.7e-5, u_z 6.9e-4 mm
+// (3.5 % of u_z at r = 0.3), u_r 1.9e-4 mm, J 8.7e-4, c^pl 2.2e-7 c_blood, rho_f 9.8e-5,
+// c^fb 1.8e-11 (0.2 % of the wall's). Breaking the 3D run alone (THROMBOSIM_BREAK_3D: the wall
+// prestretch 1.7 -> 1, mu x 10, the half length 2 -> 1.6) moves the volume change by 2e-3,
+// 3e-3 and 2e-4 and u_z at r = 0.3 by 4e-3 to 2e-2 mm.
 TEST(OcclusiveThrombus, ThreeDQuarterIsTheAxisymmetricProblem)
 {
-  const std::vector<std::string> sets = {"Mesh/Vessel/Thrombus radial cells=2",
+  const std::vector<std::string> sets = {"Mesh/Vessel/Thrombus radial cells=4",
+                                         "Mesh/Vessel/Grading=1",
                                          "Mesh/Vessel/Wall radial cells=1",
-                                         "Mesh/Vessel/Thrombus axial cells=4",
-                                         "Mesh/Vessel/Wall axial cells=2",
+                                         "Mesh/Vessel/Thrombus axial cells=2",
+                                         "Mesh/Vessel/Wall axial cells=1",
+                                         "Time/Maximum step=43200",
+                                         "Thrombus/Reaction integration=trapezoidal",
                                          "Time/End time=691200"};
   auto                           s2 = sets, s3 = sets;
-  s2.push_back("Output/Probes=a: 0 0; b: 0.3 0; c: 0.55 0");
-  s3.push_back("Output/Probes=a: 0 0 0; b: 0.3 0 0; c: 0.55 0 0");
+  s2.push_back("Output/Probes=a: 0 0; b: 0.3 0; c: 0.55 0; d: 0 1.5; e: 0.3 1.5; f: 0.55 1.5");
+  s3.push_back(
+    "Output/Probes=a: 0 0 0; b: 0.3 0 0; c: 0.55 0 0; d: 0 0 1.5; e: 0.3 0 1.5; f: 0.55 0 1.5");
+  // A test-only switch: an override of the 3D run alone, to watch this test fail.
+  if (const char *b = std::getenv("THROMBOSIM_BREAK_3D"))
+    s3.push_back(b);
   const RunSummary r2 =
     run(quiet_options(source_dir() + "/examples/thrombus/thrombus.prm", false, s2));
   const RunSummary r3 =
     run(quiet_options(source_dir() + "/examples/thrombus/thrombus_3d.prm", false, s3));
-  for (const double t : {day / 8., 7. * day}) // must-points of both
-    for (const std::string p : {"a", "b", "c"})
-      {
-        const std::size_t i2 = row_at(r2.probes, t), i3 = row_at(r3.probes, t);
-        EXPECT_LT(std::abs(r2.probes.at(i2, p + "_pl") - r3.probes.at(i3, p + "_pl")),
-                  1e-6 * c_blood)
-          << p << " day " << t / day;
-        EXPECT_LT(std::abs(r2.probes.at(i2, p + "_rho_f") - r3.probes.at(i3, p + "_rho_f")),
-                  1e-3 * rho0)
-          << p << " day " << t / day;
-        EXPECT_EQ(r3.probes.at(i3, p + "_fb"), 0.) << p;
-        EXPECT_EQ(r3.probes.at(i3, p + "_rho_c"), 0.) << p;
-      }
-  // day 8: the fibroblasts have entered both, at the near-wall probe first
-  const std::size_t i2 = row_at(r2.probes, 691200.), i3 = row_at(r3.probes, 691200.);
-  EXPECT_GT(r2.probes.at(i2, "c_fb"), r2.probes.at(i2, "a_fb"));
-  EXPECT_GT(r3.probes.at(i3, "c_fb"), r3.probes.at(i3, "a_fb"));
+  const Table &p2 = r2.probes, &p3 = r3.probes, &a2 = r2.amounts, &a3 = r3.amounts;
+  const auto   volume_change = [](const Table &a, const std::size_t i) {
+    return a.at(i, "mixture_volume") / a.at(0, "mixture_volume") - 1.;
+  };
+  double worst_v = 0., worst_uz = 0., worst_ur = 0., worst_J = 0.;
+  for (const double t : {0., 7. * day})
+    {
+      const std::size_t i2 = row_at(p2, t), i3 = row_at(p3, t);
+      const double      dv =
+        std::abs(volume_change(a2, row_at(a2, t)) - volume_change(a3, row_at(a3, t)));
+      worst_v = std::max(worst_v, dv);
+      EXPECT_LT(dv, 1e-4) << "volume change, day " << t / day;
+      for (const std::string p : {"a", "b", "c", "d", "e", "f"})
+        {
+          const double dr = std::abs(p2.at(i2, p + "_ur") - p3.at(i3, p + "_ux"));
+          const double dz = std::abs(p2.at(i2, p + "_uz") - p3.at(i3, p + "_uz"));
+          const double dJ = std::abs(p2.at(i2, p + "_J") - p3.at(i3, p + "_J"));
+          worst_ur        = std::max(worst_ur, dr);
+          worst_uz        = std::max(worst_uz, dz);
+          worst_J         = std::max(worst_J, dJ);
+          EXPECT_LT(dr, 4e-4) << "u_r at " << p << ", day " << t / day;
+          EXPECT_LT(dz, 1.5e-3) << "u_z at " << p << ", day " << t / day;
+          EXPECT_LT(dJ, 2e-3) << "J at " << p << ", day " << t / day;
+        }
+    }
+  double worst_pl = 0., worst_rho = 0.;
+  for (const std::string p : {"a", "b", "c", "d", "e", "f"})
+    {
+      const std::size_t h2 = row_at(p2, day / 8.), h3 = row_at(p3, day / 8.);
+      const std::size_t w2 = row_at(p2, 7. * day), w3 = row_at(p3, 7. * day);
+      const double      dpl  = std::abs(p2.at(h2, p + "_pl") - p3.at(h3, p + "_pl"));
+      const double      drho = std::abs(p2.at(w2, p + "_rho_f") - p3.at(w3, p + "_rho_f"));
+      worst_pl               = std::max(worst_pl, dpl / c_blood);
+      worst_rho              = std::max(worst_rho, drho);
+      EXPECT_LT(dpl, 5e-7 * c_blood) << p << " at 3 h";
+      EXPECT_LT(drho, 2e-4) << p << " at day 7";
+    }
+  // day 8: the fibroblasts near the wall, a day after they enter
+  const std::size_t e2 = row_at(p2, 691200.), e3 = row_at(p3, 691200.);
+  double            worst_fb = 0.;
+  for (const std::string p : {"c", "f"})
+    {
+      EXPECT_GT(p2.at(e2, p + "_fb"), 0.5 * c_wall) << p;
+      const double dfb = std::abs(p2.at(e2, p + "_fb") - p3.at(e3, p + "_fb"));
+      worst_fb         = std::max(worst_fb, dfb);
+      EXPECT_LT(dfb, 5e-3 * c_wall) << p << " at day 8";
+    }
+  std::cout << "3D quarter against axisymmetric, largest differences: volume change " << worst_v
+            << ", u_r " << worst_ur << " mm, u_z " << worst_uz << " mm, J " << worst_J
+            << ", c^pl at 3 h " << worst_pl << " of the blood's, rho_f at day 7 " << worst_rho
+            << ", c^fb at day 8 " << worst_fb << '\n';
 }
