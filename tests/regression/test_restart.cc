@@ -9,9 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <random>
@@ -129,11 +131,12 @@ namespace
   {
     fs::path    dir, prm;
     std::string launcher; // "" or "mpirun -np 2 "
+    std::string sets;     // --set words of every run of the case
 
     std::string
     args(const std::string &out, const std::string &more = "") const
     {
-      return "run " + prm.string() + " -o " + (dir / out).string() + " " + more;
+      return "run " + prm.string() + " -o " + (dir / out).string() + " " + sets + " " + more;
     }
   };
 
@@ -159,13 +162,19 @@ namespace
    * Kills the run at each fault site "site:n" of @p moments (SIGKILL at the n-th pass in
    * that process: a converged step before its outputs, halfway through a checkpoint file,
    * between the VTU pieces and the records), restarts with --resume until it ends, and
-   * compares with the uninterrupted run. A moment "a|b" kills at a, then the restart at b.
+   * compares with the uninterrupted run (run first unless @p run_reference is false: then
+   * it is in c.dir / "reference" already). A moment "a|b" kills at a, then the restart at b.
    */
   void
-  kill_and_restart(const Case &c, const std::vector<std::string> &moments)
+  kill_and_restart(const Case                     &c,
+                   const std::vector<std::string> &moments,
+                   const bool                      run_reference = true)
   {
-    const Result ref = run(c.args("reference"), c.dir, clean_env() + c.launcher);
-    ASSERT_EQ(ref.status, 0) << ref.err;
+    if (run_reference)
+      {
+        const Result ref = run(c.args("reference"), c.dir, clean_env() + c.launcher);
+        ASSERT_EQ(ref.status, 0) << ref.err;
+      }
     for (const std::string &moment : moments)
       {
         const std::string  out = "killed-" + std::to_string(&moment - &moments[0]);
@@ -271,27 +280,133 @@ TEST(Restart, KilledRunsContinueBitForBitOnTwoRanks)
   signal_and_restart(c, "USR1", "10");
 }
 
-// Requirement: SIGKILL at moments the program does not choose (seeded random delays) leaves
-// no torn file, and the restart still gives the uninterrupted result.
+// Requirement: SIGKILL at moments the program does not choose (seeded random delays, 30 % to
+// 90 % into the uninterrupted run's time loop) leaves no torn file, and the restart
+// still gives the uninterrupted result. Each kill is checked to have happened (timeout's status
+// 137 for a child it killed, fewer result rows than the uninterrupted run), and at least one of
+// the three restarts continues from a checkpoint rather than from the start.
 TEST(Restart, KilledAtRandomMomentsContinuesBitForBit)
 {
-  const Case   c   = make_case("random", "");
-  const Result ref = run(c.args("reference"), c.dir, clean_env());
+  const Case   c     = make_case("random", "");
+  const auto   start = std::chrono::steady_clock::now();
+  const Result ref   = run(c.args("reference"), c.dir, clean_env());
+  const double wall =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(ref.status, 0) << ref.err;
+  const std::size_t n_rows =
+    thrombosim::testing::read_csv_rows((c.dir / "reference" / "probes.csv").string()).size();
+  // The time loop's share of the wall time (the log's "done: ..., T s"); the start-up before
+  // it (MPI, the mesh: a third of it here) holds no checkpoint to restart from.
+  const std::string log  = read_text((c.dir / "reference" / "log.txt").string());
+  const auto        done = log.find(" s\n", log.rfind("done: "));
+  const double      loop = std::stod(log.substr(log.rfind(", ", done) + 2));
+  ASSERT_GT(loop, 0.);
+  ASSERT_LT(loop, wall);
   std::mt19937                           rng(12);
-  std::uniform_real_distribution<double> delay(1., 4.);
+  std::uniform_real_distribution<double> fraction(0.3, 0.9);
+  unsigned int                           from_checkpoint = 0;
   for (unsigned int k = 0; k < 3; ++k)
     {
-      const std::string  out = "killed-" + std::to_string(k);
-      std::ostringstream t;
-      t << "timeout -s KILL " << delay(rng) << " ";
-      const Result killed = run(c.args(out), c.dir, clean_env() + t.str());
-      std::cout << out << ": " << t.str() << "-> status " << killed.status << '\n';
+      const std::string out   = "killed-" + std::to_string(k);
+      double            delay = wall - loop + fraction(rng) * loop;
+      Result            killed;
+      // The machine may run this one faster than the reference: a run that ended before its
+      // kill is run again with half the delay.
+      for (unsigned int attempt = 0; attempt < 4; ++attempt, delay *= 0.5)
+        {
+          std::ostringstream t;
+          t << "timeout -s KILL " << delay << " ";
+          killed = run(c.args(out), c.dir, clean_env() + t.str());
+          std::cout << out << ": " << t.str() << "(the run takes " << wall << " s, its loop "
+                    << loop << " s) -> status " << killed.status << '\n';
+          if (killed.status != 0)
+            break;
+        }
+      EXPECT_EQ(killed.status, 137) << out << ": the run was not killed";
+      const fs::path probes = c.dir / out / "probes.csv";
+      EXPECT_LT(fs::exists(probes) ? thrombosim::testing::read_csv_rows(probes.string()).size() :
+                                     0u,
+                n_rows)
+        << out << ": the run finished before its kill";
       EXPECT_TRUE(torn_files(c.dir / out).empty()) << torn_files(c.dir / out)[0];
       const Result r = run(c.args(out, "--resume"), c.dir, clean_env());
       ASSERT_EQ(r.status, 0) << r.err;
+      const bool resumed =
+        read_text((c.dir / out / "log.txt").string()).find("restarting from checkpoint") !=
+        std::string::npos;
+      std::cout << out << ": restarted " << (resumed ? "from a checkpoint" : "from the start")
+                << '\n';
+      from_checkpoint += resumed ? 1 : 0;
       expect_same_outputs(c.dir / "reference", c.dir / out, out);
     }
+  EXPECT_GE(from_checkpoint, 1u) << "no kill came after a checkpoint";
+}
+
+namespace
+{
+  /**
+   * The coarse occlusive thrombus (examples/thrombus/thrombus.prm: three stages before day 0,
+   * the three-field wall, plasmin(ogen) and the fibroblasts from day 7, lysis and deposition)
+   * on 4 + 1 radial and 4 + 2 axial cells with steps of at most a day, to day 8; a checkpoint
+   * every 4 steps.
+   */
+  Case
+  make_thrombus_case(const std::string &name)
+  {
+    Case c;
+    c.dir = scratch(name);
+    c.prm = fs::path(thrombosim::testing::source_dir()) / "examples" / "thrombus" / "thrombus.prm";
+    for (const char *set : {"Mesh/Vessel/Thrombus radial cells=4",
+                            "Mesh/Vessel/Wall radial cells=1",
+                            "Mesh/Vessel/Thrombus axial cells=4",
+                            "Mesh/Vessel/Wall axial cells=2",
+                            "Time/Maximum step=86400",
+                            "Time/End time=691200",
+                            "Output/Probes=axis: 0 0; near_wall: 0.55 0; end: 0.3 1.9",
+                            "Checkpoint/Every steps=4"})
+      c.sets += std::string("--set \"") + set + "\" ";
+    return c;
+  }
+
+  /** The first step that ends at or after @p t (probes.csv: row k is the end of step k). */
+  unsigned int
+  step_ending_at(const std::vector<std::vector<double>> &rows, const double t)
+  {
+    for (unsigned int k = 0; k < rows.size(); ++k)
+      if (rows[k][0] >= t - 1e-9 * std::max(1., std::abs(t)))
+        return k;
+    return rows.size();
+  }
+} // namespace
+
+// Requirement: the occlusive thrombus killed with SIGKILL inside its first stage (the pressure
+// held), at the step of its third stage (the perfusion, restarted from a checkpoint of the
+// second), halfway through a checkpoint of the second stage and then again after day 7, and
+// after day 7 (fibroblasts entering, fibrin lysing, collagen deposited) gives the
+// uninterrupted run's files bit for bit: the restart carries the stage position, the wall,
+// both solutes and the fibre history.
+TEST(Restart, ThrombusKilledInItsStagesAndAfterDay7ContinuesBitForBit)
+{
+  const Case   c   = make_thrombus_case("thrombus");
+  const Result ref = run(c.args("reference"), c.dir, clean_env());
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const auto rows =
+    thrombosim::testing::read_csv_rows((c.dir / "reference" / "probes.csv").string());
+  // the stages end at t = -2100 s (pressure), -100 s (platelets) and 0 (perfusion)
+  const unsigned int pressure  = step_ending_at(rows, -2100.);
+  const unsigned int platelets = step_ending_at(rows, -100.);
+  const unsigned int day7      = step_ending_at(rows, 7. * 86400. + 1.);
+  ASSERT_LT(day7 + 4, rows.size());
+  ASSERT_EQ(step_ending_at(rows, 0.), platelets + 1); // the perfusion is one step
+  std::cout << "stages end after steps " << pressure << ", " << platelets << ", " << platelets + 1
+            << "; the first step after day 7 is " << day7 << " of " << rows.size() - 1 << '\n';
+  const auto step = [](const unsigned int n) { return "step:" + std::to_string(n); };
+  // checkpoint k is written after step 4 k: the first one inside the platelet stage
+  const std::string torn = "checkpoint:" + std::to_string(pressure / 4 + 1);
+  kill_and_restart(
+    c,
+    {step(pressure - 2), step(platelets + 1), torn + "|" + step(day7 + 1), step(day7 + 2)},
+    false);
 }
 
 // Requirement: a damaged newest checkpoint (a flipped byte) is detected by its checksum and
@@ -368,16 +483,15 @@ TEST(Restart, ForeignCheckpointsAreRefused)
 
 // Requirement: a run that cannot go on (a load far beyond what the material takes, the
 // minimum step near the initial one) stops with status 3 and one message naming the time and
-// the field or the place, after writing a checkpoint, and its outputs up to the last
-// converged step are complete and finite.
+// the field or the place, after writing a checkpoint of its last converged step; its outputs
+// are complete, finite and those of the same case ended at that step, bit for bit; restarted,
+// it stops again with the same message and the same outputs.
 TEST(Restart, FailingRunStopsWithMessageCheckpointAndOutputs)
 {
-  const Case   c = make_case("failing", "");
-  const Result r = run(c.args("run",
-                              "--set \"Boundary conditions/Pressure=5 5 ramp\" "
-                              "--set \"Time/Minimum step=0.25\""),
-                       c.dir,
-                       clean_env());
+  const Case        c    = make_case("failing", "");
+  const std::string load = "--set \"Boundary conditions/Pressure=5 5 ramp\" "
+                           "--set \"Time/Minimum step=0.25\"";
+  const Result      r    = run(c.args("run", load), c.dir, clean_env());
   ASSERT_EQ(r.status, 3) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("cannot continue at t = "), std::string::npos) << r.err;
@@ -388,7 +502,7 @@ TEST(Restart, FailingRunStopsWithMessageCheckpointAndOutputs)
   EXPECT_FALSE(fs::is_empty(c.dir / "run" / "checkpoints"));
   EXPECT_TRUE(torn_files(c.dir / "run").empty());
   const auto rows = thrombosim::testing::read_csv_rows((c.dir / "run" / "probes.csv").string());
-  ASSERT_GE(rows.size(), 1u);
+  ASSERT_GE(rows.size(), 2u); // the start and the ramp's first converged steps
   for (const auto &row : rows)
     for (const double v : row)
       EXPECT_TRUE(std::isfinite(v));
@@ -399,4 +513,26 @@ TEST(Restart, FailingRunStopsWithMessageCheckpointAndOutputs)
   ASSERT_NE(last, std::string::npos);
   const std::string file = pvd.substr(last + 6, pvd.find('"', last + 6) - last - 6);
   EXPECT_TRUE(fs::exists(c.dir / "run" / file)) << file;
+
+  // The outputs are the converged steps' and no failed attempt's: those of the same case
+  // ended at the last converged time, bit for bit (its steps are the same: the last one is
+  // taken whole). The checkpoint is the last converged step's: a restart starts from it and
+  // stops with the same message, its outputs still the same.
+  std::ostringstream end;
+  end << std::setprecision(17) << rows.back()[0];
+  const Result upto =
+    run(c.args("upto", load + " --set \"Time/End time=" + end.str() + "\""), c.dir, clean_env());
+  ASSERT_EQ(upto.status, 0) << upto.err;
+  expect_same_outputs(c.dir / "upto", c.dir / "run", "the run that cannot go on");
+  const Result again = run(c.args("run", load + " --resume"), c.dir, clean_env());
+  EXPECT_EQ(again.status, 3) << again.err;
+  EXPECT_EQ(again.err, r.err);
+  const std::string log = read_text((c.dir / "run" / "log.txt").string());
+  EXPECT_NE(log.find("restarting from checkpoint " + (c.dir / "run" / "checkpoints").string() +
+                     "/step-" + std::string(8 - std::to_string(rows.size() - 1).size(), '0') +
+                     std::to_string(rows.size() - 1) + " (step " + std::to_string(rows.size() - 1) +
+                     ","),
+            std::string::npos)
+    << log;
+  expect_same_outputs(c.dir / "upto", c.dir / "run", "the run that cannot go on, restarted");
 }
