@@ -149,7 +149,8 @@ add_test(NAME example_docs COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_exampl
 add_test(NAME sweep
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           ${CMAKE_SOURCE_DIR}/tests/scripts/test_sweep.py ${CMAKE_BINARY_DIR}/sweep-test)
-# Every .vtu/.pvtu opened with VTK's own readers (python3-vtk9, what ParaView uses).
+# Every .vtu/.pvtu opened with VTK's own readers (python3-vtk9, what ParaView uses); interior
+# values against probes.csv, Terzaghi's closed forms and the material-point driver.
 add_test(NAME vtu
   COMMAND ${CMAKE_COMMAND} -E env THROMBOSIM_BIN=$<TARGET_FILE:thrombosim>
           ${CMAKE_SOURCE_DIR}/tests/scripts/test_vtu.py ${CMAKE_BINARY_DIR}/vtu-test)
