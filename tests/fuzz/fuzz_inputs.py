@@ -498,9 +498,10 @@ def one_line_error(err, words):
     lines = err.split("\n")
     if len(lines) != 1 or not lines[0].startswith("thrombosim: error: "):
         return "not one 'thrombosim: error:' line: " + err[:500]
-    # Safe on a terminal (issue 25): no control byte, DEL or invalid UTF-8 (decoded as U+FFFD)
-    # of the input echoed raw; such bytes are quoted as \xNN.
-    if any(ord(c) < 0x20 or ord(c) == 0x7f or c == "\ufffd" for c in lines[0]):
+    # Safe on a terminal (issue 25): no control byte, DEL or invalid UTF-8 (execute() marks it)
+    # of the input echoed raw; such bytes are quoted as \xNN. (A U+FFFD is valid UTF-8: the
+    # stacked mutations write it into the files themselves.)
+    if any(ord(c) < 0x20 or ord(c) == 0x7f for c in lines[0]):
         return "bytes not quoted: " + ascii(lines[0][:300])
     for w in words:
         alternatives = w if isinstance(w, tuple) else (w,)
@@ -516,7 +517,12 @@ def execute(binary, args, cwd, limit, env=None):
                            stdin=subprocess.DEVNULL, timeout=limit, cwd=cwd, env=env)
     except subprocess.TimeoutExpired:
         return None, ""
-    return p.returncode, p.stderr.decode("utf-8", "replace").strip()
+    try:
+        err = p.stderr.decode("utf-8")
+    except UnicodeDecodeError:
+        # bytes the program echoed raw (one_line_error refuses the marker, a control byte)
+        err = "\x00invalid UTF-8: " + p.stderr.decode("utf-8", "replace")
+    return p.returncode, err.strip()
 
 
 def run_case(binary, work, case):
