@@ -254,17 +254,19 @@ end
     return run_material_point(quiet_options(text, true, overrides));
   }
 
+  /** jacobian_error() on parameter text; @p report gets its line per field block. */
   inline double
   jacobian_error_text(const std::string              &text,
                       const std::vector<std::string> &overrides,
                       const unsigned int              steps,
-                      const double                    perturbation)
+                      const double                    perturbation,
+                      std::string                    *report = nullptr)
   {
     RunOptions o;
     o.input     = text;
     o.is_text   = true;
     o.overrides = overrides;
     o.quiet     = true;
-    return jacobian_error(o, steps, perturbation);
+    return jacobian_error(o, steps, perturbation, report);
   }
 } // namespace thrombosim::testing

@@ -126,10 +126,18 @@ namespace thrombosim
   /**
    * The assembled global Jacobian at the state reached after @p steps time steps of the case,
    * perturbed by a random state of relative size @p perturbation, against central finite
-   * differences of the residual: returns max_ij |K_ij - K^FD_ij| / max_ij |K_ij|.
+   * differences of the residual: returns the largest over the field blocks (u, p, each
+   * solute: rows by columns) of max_ij |K_ij - K^FD_ij| / max(max_ij |K_ij|, max_ij
+   * |K^FD_ij|, 1e-3 of the row field's largest entry), so that a block assembled as zero but
+   * not zero by differences gives 1 (the 1e-3: the differences' round-off, ~1e-10 of the row,
+   * stays 1e-7 of the norm). @p report, if given, gets a line per block (both norms and the
+   * error).
    */
   double
-  jacobian_error(const RunOptions &options, const unsigned int steps, const double perturbation);
+  jacobian_error(const RunOptions  &options,
+                 const unsigned int steps,
+                 const double       perturbation,
+                 std::string       *report = nullptr);
 
   /** Every parameter with its default, pattern and help text. */
   std::string

@@ -539,7 +539,10 @@ namespace thrombosim
   }
 
   double
-  jacobian_error(const RunOptions &options, const unsigned int steps, const double perturbation)
+  jacobian_error(const RunOptions  &options,
+                 const unsigned int steps,
+                 const double       perturbation,
+                 std::string       *report)
   {
     ParameterHandler prm;
     Parameters       par = read_parameters(prm, options.input, options.is_text, options.overrides);
@@ -548,10 +551,10 @@ namespace thrombosim
       {
         MixtureProblem<2> problem(par, true, "");
         problem.setup();
-        return problem.jacobian_error(steps, perturbation);
+        return problem.jacobian_error(steps, perturbation, report);
       }
     MixtureProblem<3> problem(par, true, "");
     problem.setup();
-    return problem.jacobian_error(steps, perturbation);
+    return problem.jacobian_error(steps, perturbation, report);
   }
 } // namespace thrombosim

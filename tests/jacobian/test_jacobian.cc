@@ -11,6 +11,28 @@ using namespace thrombosim::testing;
 
 namespace
 {
+  /**
+   * The Jacobian error of a case (jacobian_error(): the worst field block against the larger
+   * of its analytic and finite-difference norms), printed under @p label; below 1e-6, the
+   * per-block table in the message otherwise. The FD truncation and round-off at these step
+   * sizes give 1.4e-8 to 1.0e-7 over the cases here; a 0.1 % error in one block gives 2.7e-6,
+   * a block the assembly leaves out 1 (doc/verification.md).
+   */
+  void
+  expect_consistent(const std::string              &label,
+                    const std::string              &text,
+                    const std::vector<std::string> &overrides = {},
+                    const unsigned int              steps     = 2)
+  {
+    std::string  report;
+    const double e = jacobian_error_text(text, overrides, steps, 0.05, &report);
+    std::cout << label << ": max over blocks |K - K_FD| / max(|K|, |K_FD|) = " << e << std::endl;
+    EXPECT_LT(e, 1e-6) << label << ", per block:\n" << report;
+  }
+} // namespace
+
+namespace
+{
   // One or two distorted cells, loaded by a follower pressure and a pressure drop, with
   // strain-dependent permeability; Q2/Q1.
   const char *case_3d = R"(
@@ -53,24 +75,20 @@ end
 // and round-off are ~1e-9 at these step sizes), for the printed law J^-2 b.
 TEST(Jacobian, ThreeDimensionalPrintedLaw)
 {
-  const double e = jacobian_error_text(case_3d, {}, 2, 0.05);
-  std::cout << "3D, J^-2 b: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("3D, J^-2 b", case_3d);
 }
 
 // Requirement: the same with the isochoric permeability law.
 TEST(Jacobian, ThreeDimensionalIsochoricLaw)
 {
-  const double e = jacobian_error_text(case_3d, {"Material/Permeability/Law=isochoric"}, 2, 0.05);
-  std::cout << "3D, isochoric: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("3D, isochoric", case_3d, {"Material/Permeability/Law=isochoric"});
 }
 
 // Requirement: axisymmetric Jacobian (hoop terms, 2 pi r weighting, follower pressure on a
 // curved-out surface) equals central finite differences to 1e-6 relative.
 TEST(Jacobian, Axisymmetric)
 {
-  const char  *case_axi = R"(
+  const char *case_axi = R"(
 subsection Problem
   set Geometry = axisymmetric
 end
@@ -106,17 +124,13 @@ subsection Boundary conditions
   set Fluid pressure = 1 0; 0 0.03 ramp
 end
 )";
-  const double e        = jacobian_error_text(case_axi, {}, 2, 0.05);
-  std::cout << "axisymmetric: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("axisymmetric", case_axi);
 }
 
 // Requirement: a pure-displacement-degree-1 discretisation (Q1/Q1) is also consistent.
 TEST(Jacobian, LinearElements)
 {
-  const double e = jacobian_error_text(case_3d, {"Finite element/Displacement degree=1"}, 1, 0.05);
-  std::cout << "3D Q1/Q1: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("3D Q1/Q1", case_3d, {"Finite element/Displacement degree=1"}, 1);
 }
 
 namespace
@@ -150,11 +164,11 @@ end
 
 // Requirement: with two solutes (osmotic coupling, advection, strain-dependent diffusivity of
 // both laws) the 3D Jacobian equals central finite differences in every field block to 1e-6.
+// (With the first solute's dependence on u left out of the assembly, block a-u is zero in K
+// and 7.1e-2 in K_FD: error 1.)
 TEST(Jacobian, ThreeDimensionalWithSolutes)
 {
-  const double e = jacobian_error_text(std::string(case_3d) + solutes, {}, 2, 0.05);
-  std::cout << "3D, two solutes: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("3D, two solutes", std::string(case_3d) + solutes);
 }
 
 namespace
@@ -228,21 +242,15 @@ end
     std::string(solutes).replace(std::string(solutes).find("5 a 1.0 ramp; 4 b 0.6"),
                                  21,
                                  "3 a 1.0 ramp; 2 b 0.6");
-  const double e = jacobian_error_text(std::string(case_axi) + sol, {}, 2, 0.05);
-  std::cout << "axisymmetric, two solutes: max over blocks |K - K_FD| / max |K| = " << e
-            << std::endl;
-  EXPECT_LT(e, 1e-6);
-  const double et = jacobian_error_text(std::string(case_axi) + sol + thrombus, {}, 2, 0.05);
-  std::cout << "axisymmetric thrombus with reactions: max over blocks |K - K_FD| / max |K| = " << et
-            << std::endl;
-  EXPECT_LT(et, 1e-6);
+  expect_consistent("axisymmetric, two solutes", std::string(case_axi) + sol);
+  expect_consistent("axisymmetric thrombus with reactions", std::string(case_axi) + sol + thrombus);
 }
 
 // Requirement: the Jacobian is exact on the cells of a mixture/solid interface too (a solid-only
 // region beside a mixture with solutes, axisymmetric, distorted cells).
 TEST(Jacobian, RegionInterfaceWithSolutes)
 {
-  const char  *case_regions = R"(
+  const char *case_regions = R"(
 subsection Problem
   set Geometry = axisymmetric
 end
@@ -287,10 +295,7 @@ subsection Boundary conditions
   set Concentration = 3 a 1.0 ramp; 100 a 0.8 ramp
 end
 )";
-  const double e            = jacobian_error_text(case_regions, {}, 2, 0.05);
-  std::cout << "region interface, one solute: max over blocks |K - K_FD| / max |K| = " << e
-            << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("region interface, one solute", case_regions);
 }
 
 // Requirement (issue 4, test 3 in the assembled system): with the reactive fibre matrix the 3D
@@ -298,8 +303,5 @@ end
 // the dS/dc coupling the error is 0.2, without dphi_s/dF 1e-2: both are exercised.)
 TEST(Jacobian, ThreeDimensionalThrombusWithReactions)
 {
-  const double e = jacobian_error_text(std::string(case_3d) + solutes + thrombus, {}, 2, 0.05);
-  std::cout << "3D thrombus with reactions: max over blocks |K - K_FD| / max |K| = " << e
-            << std::endl;
-  EXPECT_LT(e, 1e-6);
+  expect_consistent("3D thrombus with reactions", std::string(case_3d) + solutes + thrombus);
 }

@@ -292,13 +292,16 @@ TEST(WallFE, JacobianAgainstFiniteDifferences)
   for (const std::string k : {"1000", "10"})
     for (const std::string degree : {"2", "1"})
       {
+        std::string  report;
         const double e = jacobian_error_text(wall_and_mixture,
                                              {"Material/Solid region/Bulk modulus=" + k,
                                               "Finite element/Displacement degree=" + degree},
                                              2,
-                                             0.05);
+                                             0.05,
+                                             &report);
         std::cout << "  wall (K = " << k << " MPa, Q" << degree
-                  << ") beside mixture: max over blocks |K - K_FD| / max |K| = " << e << std::endl;
-        EXPECT_LT(e, 1e-6);
+                  << ") beside mixture: max over blocks |K - K_FD| / max(|K|, |K_FD|) = " << e
+                  << std::endl;
+        EXPECT_LT(e, 1e-6) << "per block:\n" << report;
       }
 }

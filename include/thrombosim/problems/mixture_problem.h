@@ -75,10 +75,12 @@ namespace thrombosim
     /**
      * After @p steps steps, the largest relative difference (per field block) between the
      * assembled Jacobian and central finite differences of the residual at a randomly
-     * perturbed state (one rank).
+     * perturbed state (one rank); @p report, if given, gets a line per block.
      */
     double
-    jacobian_error(const unsigned int steps, const double perturbation);
+    jacobian_error(const unsigned int steps,
+                   const double       perturbation,
+                   std::string       *report = nullptr);
 
     /** Mesh and dof counts after setup(). */
     const RunSummary &
