@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,48 @@ $Elements
 7 3 2 7 1 4 3 5 6
 $EndElements
 )";
+
+  /**
+   * The linear solves of a run, from its log.txt: the "done:" line's Newton iterations (one
+   * linear solve each), failed steps and linear iterations, the per-solve lines "linear
+   * solver: N iterations" (an iterative solve writes one, a direct solve none), and whether
+   * Linear solver/Type = auto gave the iterative solver up ("... from here on"). -1: not in
+   * the log.
+   */
+  struct SolveCounts
+  {
+    long newton = -1, failed_steps = -1, total_iterations = -1;
+    long iterative_solves = 0, iterations = 0;
+    bool fell_back = false;
+  };
+
+  inline SolveCounts
+  solve_counts(const std::string &log_path)
+  {
+    const std::string log = read_text(log_path);
+    SolveCounts       c;
+    std::smatch       m;
+    if (std::regex_search(
+          log, m, std::regex("done: \\d+ steps, (\\d+) Newton iterations, (\\d+) failed steps, ")))
+      {
+        c.newton       = std::stol(m[1]);
+        c.failed_steps = std::stol(m[2]);
+        c.total_iterations =
+          std::regex_search(log, m, std::regex("failed steps, (\\d+) linear iterations")) ?
+            std::stol(m[1]) :
+            0;
+      }
+    std::istringstream lines(log);
+    const std::regex   solve("    linear solver: (\\d+) iterations");
+    for (std::string line; std::getline(lines, line);)
+      if (std::regex_match(line, m, solve))
+        {
+          ++c.iterative_solves;
+          c.iterations += std::stol(m[1]);
+        }
+    c.fell_back = log.find(" from here on") != std::string::npos;
+    return c;
+  }
 
   /** What a run of the program gave. */
   struct CliResult

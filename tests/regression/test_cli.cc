@@ -356,10 +356,13 @@ TEST(Meshes, VolumesOfBuiltInGeometries)
 }
 
 // Requirement: the iterative linear solver (GMRES + ILU) gives the direct solver's answer to
-// its tolerance.
+// its tolerance, and it is what solves: every Newton iteration's solve iterates (a solve by the
+// direct solver logs no iterations). Each linear solve to 1e-12 of |rhs|: the settlement, the
+// bottom pore pressure and J - 1 at every output time equal KLU's to 1e-10 of their largest
+// value (100 times the linear tolerance; measured 6.6e-13, 7.2e-14, 7.3e-14).
 TEST(LinearSolver, IterativeMatchesDirect)
 {
-  const std::string prm    = R"(
+  const std::string prm   = R"(
 subsection Problem
   set Geometry = axisymmetric
 end
@@ -384,16 +387,49 @@ subsection Boundary conditions
   set Fluid pressure = 3 0
 end
 subsection Output
+  set VTU = false
   set Probes = top: 0.1 1; bottom: 0.1 0
 end
 )";
-  const auto        direct = run_text(prm);
-  const auto        iterative =
-    run_text(prm, {"Linear solver/Type=iterative", "Linear solver/Tolerance=1e-12"});
-  const std::size_t last = direct.probes.rows.size() - 1;
-  ASSERT_EQ(iterative.probes.rows.size(), direct.probes.rows.size());
-  EXPECT_NEAR(iterative.probes.at(last, "top_uz") / direct.probes.at(last, "top_uz"), 1., 1e-8);
-  EXPECT_NEAR(iterative.probes.at(last, "bottom_p") / direct.probes.at(last, "bottom_p"), 1., 1e-8);
+  const fs::path    d     = scratch("iterative-vs-direct");
+  const auto        solve = [&](const std::string &name, const std::vector<std::string> &sets) {
+    thrombosim::RunOptions o = quiet_options(prm, true, sets);
+    o.output_directory       = (d / name).string();
+    return thrombosim::run(o);
+  };
+  const auto direct = solve("direct", {});
+  const auto iterative =
+    solve("iterative", {"Linear solver/Type=iterative", "Linear solver/Tolerance=1e-12"});
+  const auto c = solve_counts((d / "iterative" / "log.txt").string());
+  EXPECT_EQ(c.failed_steps, 0);
+  EXPECT_GT(c.newton, 0);
+  EXPECT_EQ(c.iterative_solves, c.newton) << "solves that iterated, of the Newton iterations";
+  EXPECT_EQ(c.iterations, c.total_iterations);
+  EXPECT_EQ(solve_counts((d / "direct" / "log.txt").string()).iterative_solves, 0);
+  // The non-zero probe values: the settlement, the pore pressure at the impermeable bottom,
+  // J - 1 at the top (u_z at the bottom and p at the drained top are boundary values, u_r is
+  // zero: the column is laterally confined; J - 1 at the bottom, 6e-8, is below what J holds
+  // of it: 2e-16 / 6e-8 = 4e-9).
+  const auto &a = iterative.probes, &b = direct.probes;
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  ASSERT_GT(b.rows.size(), 3u);
+  double worst = 0.;
+  for (const auto &[column, offset] :
+       std::vector<std::pair<std::string, double>>{{"top_uz", 0.}, {"bottom_p", 0.}, {"top_J", 1.}})
+    {
+      double scale = 0., diff = 0.;
+      for (std::size_t i = 0; i < b.rows.size(); ++i)
+        {
+          scale = std::max(scale, std::abs(b.at(i, column) - offset));
+          diff  = std::max(diff, std::abs(a.at(i, column) - b.at(i, column)));
+        }
+      std::cout << "  " << column << (offset != 0. ? " - 1" : "") << ": largest " << scale
+                << ", iterative - direct " << diff << std::endl;
+      ASSERT_GT(scale, 0.) << column;
+      worst = std::max(worst, diff / scale);
+    }
+  std::cout << "iterative vs direct: " << worst << " of the largest value" << std::endl;
+  EXPECT_LT(worst, 1e-10);
 }
 
 // ---- Issue 9: the input side. Each test fails on e03b3f3. ----

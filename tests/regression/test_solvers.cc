@@ -64,6 +64,25 @@ namespace
     return m.size() < 3 ? 0. : std::stod(m[2]) / std::stod(m[1]);
   }
 
+  /**
+   * Every linear solve of the run in @p dir iterated: one "linear solver: N iterations" line
+   * per Newton iteration (each makes one solve; no step failed, whose solves the count would
+   * miss), their sum the run's linear iterations, and auto never gave the iterative solver up.
+   * A direct solve writes no such line: a fall-back to the direct solver after the first solve
+   * leaves one line for all the Newton iterations.
+   */
+  void
+  expect_every_solve_iterated(const fs::path &dir)
+  {
+    const auto c = thrombosim::testing::solve_counts((dir / "log.txt").string());
+    EXPECT_EQ(c.failed_steps, 0) << dir;
+    EXPECT_GT(c.newton, 0) << dir;
+    EXPECT_EQ(c.iterative_solves, c.newton)
+      << dir << ": solves that iterated, of the Newton iterations (one solve each)";
+    EXPECT_EQ(c.iterations, c.total_iterations) << dir;
+    EXPECT_FALSE(c.fell_back) << dir << ": auto gave the iterative solver up";
+  }
+
   /** The options of the thrombus (3D quarter or axisymmetric) on its coarsest mesh, run to
    * @p end_time s. */
   std::string
@@ -118,7 +137,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswer)
     }
   for (const std::string amg : {"amg", "amg-fresh"})
     {
-      EXPECT_GT(iterations_per_solve(d / amg), 0.);
+      expect_every_solve_iterated(d / amg);
       expect_direct_answer(d, amg);
       // amg was asked for: nothing about auto's choice is logged.
       EXPECT_EQ(read_text((d / amg / "log.txt").string()).find("Linear solver/Type = auto"),
@@ -159,7 +178,7 @@ TEST(LinearSolvers, FieldSplitAmgGivesTheDirectAnswerAxisymmetric)
                              d);
       ASSERT_EQ(r.status, 0) << r.err;
     }
-  EXPECT_GT(iterations_per_solve(d / "amg"), 0.);
+  expect_every_solve_iterated(d / "amg");
   expect_direct_answer(d, "amg");
 }
 
@@ -226,7 +245,7 @@ TEST(LinearSolvers, PMultigridOnTwoRanksGivesTheDirectAnswer)
   EXPECT_LT(iterations_per_solve(d / "amg-np2"), 1.2 * iterations_per_solve(d / "amg"));
   for (const std::string amg : {"amg", "amg-np2"})
     {
-      EXPECT_GT(iterations_per_solve(d / amg), 0.) << amg;
+      expect_every_solve_iterated(d / amg);
       EXPECT_LT(table_difference((d / amg / "probes.csv").string(),
                                  (d / "klu" / "probes.csv").string(),
                                  1e-8),
@@ -259,6 +278,11 @@ TEST(LinearSolvers, AutomaticFallsBackToDirectWhereAmgFails)
   EXPECT_NE(log.find("did not converge in 3 iterations"), std::string::npos) << log.substr(0, 2000);
   EXPECT_NE(log.find("Linear solver/Type = auto: KLU from here on"), std::string::npos);
   EXPECT_EQ(log.find("step failed"), std::string::npos);
+  // The first solve failed (no iterations logged), every later one is direct.
+  const auto c = thrombosim::testing::solve_counts((d / "auto" / "log.txt").string());
+  EXPECT_TRUE(c.fell_back);
+  EXPECT_EQ(c.iterative_solves, 0);
+  EXPECT_GT(c.newton, 1);
   expect_direct_answer(d, "auto");
 }
 
@@ -296,7 +320,8 @@ TEST(LinearSolvers, AutomaticTakesDirectForANearlyIncompressibleWall)
 // it when the problem has a field layout (else MUMPS) and nothing is known against it (else
 // MUMPS: AutomaticTakesDirectForANearlyIncompressibleWall). End to end: the 3D coarse thrombus
 // case with a compressible wall and the threshold below its size logs the amg solver,
-// iterates, and gives KLU's answer.
+// iterates in every solve (no fall-back to the direct solver after the first), and gives
+// KLU's answer.
 TEST(LinearSolvers, AutomaticChoiceBySize)
 {
   using thrombosim::LinearSolver;
@@ -331,7 +356,7 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
   EXPECT_NE(log.find("linear solver FGMRES + field-split AMG"), std::string::npos);
   EXPECT_NE(read_text((d / "klu" / "log.txt").string()).find("linear solver KLU"),
             std::string::npos);
-  EXPECT_GT(iterations_per_solve(d / "auto"), 0.);
+  expect_every_solve_iterated(d / "auto");
   EXPECT_LT(table_difference((d / "auto" / "probes.csv").string(),
                              (d / "klu" / "probes.csv").string()),
             1e-10);
@@ -341,7 +366,7 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 // axisymmetric in r-z (1000000: MUMPS is the faster far longer in 2D, doc/performance.md).
 // The axisymmetric vessel core (a compressible neo-Hookean wall, K/G = 4.7) for two seconds:
 // with Amg above = 500 the log names the direct solver, with Amg above axisymmetric = 500
-// FGMRES, which iterates and gives the direct answer to 1e-10.
+// FGMRES, which iterates in every solve and gives the direct answer to 1e-10.
 TEST(LinearSolvers, AutomaticThresholdIsPerGeometry)
 {
   const fs::path    d    = scratch_directory("solvers-auto-axi");
@@ -360,7 +385,7 @@ TEST(LinearSolvers, AutomaticThresholdIsPerGeometry)
   EXPECT_NE(
     read_text((d / "auto" / "log.txt").string()).find("linear solver FGMRES + field-split AMG\n"),
     std::string::npos);
-  EXPECT_GT(iterations_per_solve(d / "auto"), 0.);
+  expect_every_solve_iterated(d / "auto");
   expect_direct_answer(d, "auto");
 }
 
