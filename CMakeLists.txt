@@ -31,6 +31,9 @@ add_library(thrombosim_lib
   source/base/time_stepper.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
+  source/materials/transport_laws.cc
+  source/materials/transport_laws/power_law.cc
+  source/materials/transport_laws/holmes_mow.cc
   source/physics/mixture_material.cc
   source/assembly/discretisation.cc
   source/assembly/boundary_conditions.cc
@@ -48,6 +51,7 @@ add_library(thrombosim_lib
   source/io/parameter_declarations.cc
   source/io/parameter_parsing.cc
   source/io/parameter_reference.cc
+  source/io/parameter_visitors.cc
   source/io/reports.cc
   source/io/stages.cc
   source/io/tables.cc
@@ -147,6 +151,11 @@ target_link_libraries(bench_consolidation thrombosim_lib)
 target_compile_definitions(bench_consolidation PRIVATE THROMBOSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(bench_consolidation)
 add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:thrombosim>)
+# The parameters as they were before the restructuring of issue 26, compared by value (names,
+# defaults, ranges, units) with the program's own listing: the restructuring changed nothing a
+# parameter file can see.
+add_test(NAME parameter_table_by_value COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/compare_parameter_tables.py
+  ${CMAKE_SOURCE_DIR}/tests/data/parameters_before_issue26.md $<TARGET_FILE:thrombosim>)
 # scripts/setup in a copied checkout (a fake one: no packages, no build), and the examples'
 # READMEs and comments against scripts/run and their parameter files.
 add_test(NAME setup_moved_build COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_setup.sh)

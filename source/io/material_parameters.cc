@@ -59,21 +59,14 @@ namespace thrombosim
     s.wall_axis               = p.axisymmetric ? 1 : 2;
     s.phi_s0                  = p.material.phi_s0;
     s.active_stress           = p.thrombus.active_stress;
-    const auto law            = p.material.permeability_law == "isochoric" ?
-                                  materials::TransportLaw::isochoric :
-                                  materials::TransportLaw::printed;
-    s.transport.permeability  = materials::StrainDependentTensor(p.material.p0, p.material.p1, law);
+    s.transport.permeability  = p.material.permeability;
     s.transport.R_theta       = p.solutes.gas_constant * p.solutes.temperature;
     s.transport.R_theta_Phi   = s.transport.R_theta * p.solutes.osmotic_coefficient;
     for (const auto &sol : p.solutes.list)
       {
         physics::SoluteTransport st;
-        st.diffusivity =
-          materials::StrainDependentTensor(sol.d0,
-                                           sol.d1,
-                                           sol.isochoric ? materials::TransportLaw::isochoric :
-                                                           materials::TransportLaw::printed);
-        st.d_free = sol.d_free;
+        st.diffusivity = sol.diffusivity;
+        st.d_free      = sol.d_free;
         s.transport.solutes.push_back(st);
         s.solute_names.push_back(sol.name);
       }

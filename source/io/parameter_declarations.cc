@@ -22,11 +22,14 @@ namespace thrombosim
   using dealii::Patterns::Integer;
   using dealii::Patterns::Selection;
   using parameters_internal::declare;
+  using parameters_internal::declare_transport_law;
+  using parameters_internal::diffusivity_quantity;
   using parameters_internal::enter;
   using parameters_internal::inf;
   using parameters_internal::leave;
   using parameters_internal::max_coefficient;
   using parameters_internal::min_shear_modulus;
+  using parameters_internal::permeability_quantity;
 
   /** Problem: the geometry. */
   static void
@@ -170,17 +173,11 @@ namespace thrombosim
       {
         enter(prm, name);
         declare(prm, "Molar mass", "80", Double(0, inf), "M [kDa = ug/nmol] (Table 1: 80).");
-        declare(prm,
-                "d0",
-                "0",
-                Double(0, max_coefficient),
-                "d0 of d = d0 I + d1 J^-2 b [mm^2/s], at most 1e12 (eq. 17).");
-        declare(prm, "d1", "0", Double(0, max_coefficient), "d1 [mm^2/s], at most 1e12 (eq. 17).");
-        declare(prm,
-                "Diffusivity law",
-                "J^-2 b",
-                Selection("J^-2 b|isochoric"),
-                "d = d0 I + d1 J^-2 b (eq. 17 as printed) or d0 I + d1 J^-2/3 b.");
+        declare_transport_law(prm,
+                              "Diffusivity law",
+                              diffusivity_quantity(),
+                              materials::diffusivity_laws(),
+                              "The solute's spatial diffusivity (eq. 17, J^-2 b as printed).");
         declare(
           prm,
           "Free diffusivity",
@@ -279,19 +276,12 @@ namespace thrombosim
             "locks at K/G = 1e4 (for comparison only).");
     leave(prm);
     enter(prm, "Permeability");
-    declare(prm,
-            "Law",
-            "J^-2 b",
-            Selection("J^-2 b|isochoric"),
-            "Spatial permeability k = p0 I + p1 J^-2 b (eq. 16 as printed) or the "
-            "isochoric alternative k = p0 I + p1 J^-2/3 b (MODEL.md section 5).");
-    declare(
-      prm, "p0", "0", Double(0, max_coefficient), "p0 [mm^4/(N s)], at most 1e12 (Table 1: 0).");
-    declare(prm,
-            "p1",
-            "0.91",
-            Double(0, max_coefficient),
-            "p1 [mm^4/(N s)], at most 1e12 (Table 1: 0.91).");
+    declare_transport_law(prm,
+                          "Law",
+                          permeability_quantity(),
+                          materials::permeability_laws(),
+                          "Spatial permeability (eq. 16 as printed; the isochoric alternative of "
+                          "MODEL.md section 5).");
     leave(prm);
     leave(prm);
   }

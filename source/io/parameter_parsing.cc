@@ -1,7 +1,7 @@
 /**
  * @file
  * Reading the parameters back (parse_parameters()), one function per top-level section in
- * declaration order, then the checks across sections.
+ * declaration order (but Material before Solutes), then the checks across sections.
  */
 
 #include <deal.II/base/parameter_handler.h>
@@ -21,11 +21,13 @@
 namespace thrombosim
 {
   using dealii::ParameterHandler;
+  using parameters_internal::diffusivity_quantity;
   using parameters_internal::max_boundary_id;
   using parameters_internal::max_material_id;
   using parameters_internal::parse_entries;
   using parameters_internal::parse_id;
   using parameters_internal::parse_id_list;
+  using parameters_internal::permeability_quantity;
 
   /** Problem. */
   static void
@@ -126,13 +128,14 @@ namespace thrombosim
         Parameters::Solute sol;
         sol.name = name;
         prm.enter_subsection(name);
-        sol.molar_mass = prm.get_double("Molar mass");
-        sol.d0         = prm.get_double("d0");
-        sol.d1         = prm.get_double("d1");
-        sol.isochoric  = prm.get("Diffusivity law") == "isochoric";
-        sol.d_free     = prm.get_double("Free diffusivity");
+        sol.molar_mass  = prm.get_double("Molar mass");
+        sol.diffusivity = parameters_internal::read_transport_law(prm,
+                                                                  "Diffusivity law",
+                                                                  diffusivity_quantity(),
+                                                                  materials::diffusivity_laws());
+        sol.d_free      = prm.get_double("Free diffusivity");
         if (sol.d_free == 0.)
-          sol.d_free = sol.d0 + sol.d1;
+          sol.d_free = sol.diffusivity->reference_value(p.material.phi_s0);
         sol.initial = prm.get_double("Initial concentration");
         for (const std::string &entry : split(prm.get("Initial concentration by region"), ';'))
           {
@@ -189,9 +192,8 @@ namespace thrombosim
                          std::to_string(value) + " is not allowed; it must be > 0 [MPa]");
     prm.leave_subsection();
     prm.enter_subsection("Permeability");
-    p.material.permeability_law = prm.get("Law");
-    p.material.p0               = prm.get_double("p0");
-    p.material.p1               = prm.get_double("p1");
+    p.material.permeability = parameters_internal::read_transport_law(
+      prm, "Law", permeability_quantity(), materials::permeability_laws());
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -481,8 +483,8 @@ namespace thrombosim
     parse_problem(prm, p);
     parse_mesh(prm, p);
     parse_finite_element(prm, p);
+    parse_material(prm, p); // before the solutes: a diffusivity's reference value takes phi_s0
     parse_solutes(prm, p);
-    parse_material(prm, p);
     parse_thrombus(prm, p);
     parse_point(prm, p);
     parse_time(prm, p);

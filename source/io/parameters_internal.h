@@ -10,8 +10,12 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/types.h>
 
+#include <thrombosim/base/parameter_visitor.h>
 #include <thrombosim/io/parameters.h>
+#include <thrombosim/materials/transport_law.h>
 
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -19,12 +23,8 @@ namespace thrombosim::parameters_internal
 {
   const double inf = dealii::Patterns::Double::max_double_value;
 
-  /**
-   * The largest modulus, stress or transport coefficient accepted [MPa, mm^4/(N s),
-   * mm^2/s]: 1e12 MPa is a thousand times diamond's shear modulus, and a product of two such
-   * values (the tangent times a length scale squared) still fits a double.
-   */
-  const double max_coefficient = 1e12;
+  /** parameter_limits::max_coefficient (base/parameter_visitor.h). */
+  const double max_coefficient = parameter_limits::max_coefficient;
   /**
    * The smallest shear modulus [MPa]: with mu -> 0 the deviatoric stiffness vanishes and the
    * linear system is singular (1e-400 reads as 0).
@@ -74,4 +74,73 @@ namespace thrombosim::parameters_internal
           const std::string                   &default_value,
           const dealii::Patterns::PatternBase &pattern,
           const std::string                   &help);
+
+  /**
+   * Declares what a component's parameters() visits, each default the member's value; a
+   * parameter visited twice (two laws sharing p0) is declared once.
+   */
+  class Declarer final : public ParameterVisitor
+  {
+  public:
+    explicit Declarer(dealii::ParameterHandler &prm)
+      : prm(prm)
+    {}
+    void
+    enter(const std::string &name) override;
+    void
+    leave() override;
+    void
+    real(const std::string &name,
+         double            &value,
+         const double       min,
+         const double       max,
+         const std::string &help) override;
+
+  private:
+    dealii::ParameterHandler &prm;
+    std::set<std::string>     declared;
+  };
+
+  /** Reads back what a component's parameters() visits, into its members. */
+  class Reader final : public ParameterVisitor
+  {
+  public:
+    explicit Reader(dealii::ParameterHandler &prm)
+      : prm(prm)
+    {}
+    void
+    enter(const std::string &name) override;
+    void
+    leave() override;
+    void
+    real(const std::string &name, double &value, const double, const double, const std::string &)
+      override;
+
+  private:
+    dealii::ParameterHandler &prm;
+  };
+
+  /**
+   * Declares the selection @p name of one of @p laws (the first the default; @p help, then
+   * each law's formula) and every law's parameters, in the current subsection.
+   */
+  void
+  declare_transport_law(dealii::ParameterHandler                       &prm,
+                        const std::string                              &name,
+                        const materials::TransportQuantity             &quantity,
+                        const std::vector<materials::TransportLawType> &laws,
+                        const std::string                              &help);
+
+  /** The law selected by @p name with its parameters, from the current subsection. */
+  std::shared_ptr<const materials::TransportLaw>
+  read_transport_law(dealii::ParameterHandler                       &prm,
+                     const std::string                              &name,
+                     const materials::TransportQuantity             &quantity,
+                     const std::vector<materials::TransportLawType> &laws);
+
+  /** The permeability (Material/Permeability) and a solute's diffusivity (Solutes/<name>). */
+  materials::TransportQuantity
+  permeability_quantity();
+  materials::TransportQuantity
+  diffusivity_quantity();
 } // namespace thrombosim::parameters_internal

@@ -14,6 +14,7 @@
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
 #include <thrombosim/materials/microsphere.h>
+#include <thrombosim/materials/transport_law.h>
 
 #include <algorithm>
 #include <cmath>
@@ -104,9 +105,10 @@ namespace thrombosim
             const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
             for (unsigned int s = 0; s < disc.n_solutes; ++s)
               {
-                const auto &st           = material.transport().solutes[s];
-                out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
-                out[dim + 2 + 2 * s + 1] = st.diffusivity.component(e.J, bb[zz][zz]);
+                const auto &st       = material.transport().solutes[s];
+                out[dim + 2 + 2 * s] = v[0][dim + 1 + s];
+                out[dim + 2 + 2 * s + 1] =
+                  st.diffusivity->component(e.J, e.phi_s, materials::matrix3(bb), zz);
               }
             if (material.fibres() && !disc.is_solid(cp.first))
               {

@@ -16,6 +16,7 @@
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/vtu_output.h>
 #include <thrombosim/materials/microsphere.h>
+#include <thrombosim/materials/transport_law.h>
 
 #include <cmath>
 #include <sstream>
@@ -136,7 +137,8 @@ namespace thrombosim
             for (unsigned int d = 0; d < dim; ++d)
               acc[n_base + k * (dim + 1) + d] += jk[d] * w;
             const auto &st = material.transport().solutes[k];
-            acc[n_base + k * (dim + 1) + dim] += st.diffusivity.component(e.J, bb[zz][zz]) * w;
+            acc[n_base + k * (dim + 1) + dim] +=
+              st.diffusivity->component(e.J, e.phi_s, materials::matrix3(bb), zz) * w;
           }
       },
       [&](const auto &cell) {

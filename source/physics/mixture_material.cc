@@ -18,11 +18,9 @@ namespace thrombosim::physics
 {
   namespace
   {
-    // Forward AD numbers: fixed storage (no heap traffic in the quadrature loop) while the point
-    // inputs fit, dynamic beyond that (more than four solutes).
-    constexpr unsigned int max_static_inputs = 32;
-    using ADStatic                           = Sacado::Fad::SLFad<double, max_static_inputs>;
-    using ADDynamic                          = Sacado::Fad::DFad<double>;
+    using ad::max_static_inputs;
+    using ADStatic  = ad::Static;
+    using ADDynamic = ad::Dynamic;
 
     /**
      * The outputs of the mixture point and D = d out / d (x, phi_s), row-major with nx + 1

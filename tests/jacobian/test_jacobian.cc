@@ -305,3 +305,32 @@ TEST(Jacobian, ThreeDimensionalThrombusWithReactions)
 {
   expect_consistent("3D thrombus with reactions", std::string(case_3d) + solutes + thrombus);
 }
+
+namespace
+{
+  /** Holmes-Mow permeability with both of its strain dependences switched on. */
+  const std::vector<std::string> holmes_mow = {"Material/Permeability/Law=Holmes-Mow",
+                                               "Material/Permeability/Holmes-Mow/k0=0.05",
+                                               "Material/Permeability/Holmes-Mow/kappa=2",
+                                               "Material/Permeability/Holmes-Mow/M=1.5"};
+} // namespace
+
+// Requirement: with Holmes-Mow permeability k(J, phi_s) the 3D Jacobian equals central finite
+// differences to 1e-6 relative (measured 7.2e-8, the FD error as for the paper's laws). (With
+// exp(M (J^2 - 1)/2) evaluated at the value of J, so that the law's dk/dJ misses it, the error
+// is 5.4e-3.)
+TEST(Jacobian, ThreeDimensionalHolmesMow)
+{
+  expect_consistent("3D, Holmes-Mow", case_3d, holmes_mow);
+}
+
+// Requirement: the same with the reactions, where phi_s changes with the fibres, so that the
+// law's dependence on phi_s is chained through dphi_s/dF and dphi_s/dc into every block
+// (measured 4.0e-8; with phi_s taken at its value in the law, 7.4e-4 in block a-b, where the
+// case without reactions still passes).
+TEST(Jacobian, ThreeDimensionalThrombusWithHolmesMow)
+{
+  expect_consistent("3D thrombus, Holmes-Mow",
+                    std::string(case_3d) + solutes + thrombus,
+                    holmes_mow);
+}

@@ -335,8 +335,9 @@ TEST(LargeDeformation, NewtonConvergesQuadratically)
 }
 
 // Requirement: steady permeation through a laterally pre-stretched slab carries the flux of
-// the closed form K = p0 J C^-1 + (p1/J) I (eq. 16), and of K = p0 J C^-1 + p1 J^1/3 I for the
-// isochoric law, to 1e-4 (the pressure drop of 1e-6 MPa perturbs the homogeneous stretch by
+// the closed form K = p0 J C^-1 + (p1/J) I (eq. 16), of K = p0 J C^-1 + p1 J^1/3 I for the
+// isochoric law and of K = J C^-1 k0 ((J - phi_s)/(1 - phi_s))^kappa exp(M (J^2 - 1)/2) for
+// Holmes-Mow, to 1e-4 (the pressure drop of 1e-6 MPa perturbs the homogeneous stretch by
 // ~1e-6).
 TEST(LargeDeformation, PrestretchedSlabPermeation)
 {
@@ -349,8 +350,14 @@ TEST(LargeDeformation, PrestretchedSlabPermeation)
       const double f    = mu * (1. - 1. / (lz * lz)) + lambda * std::log(ls * ls * lz) / (lz * lz);
       (f > 0 ? hi : lo) = lz;
     }
-  const double lz = 0.5 * (lo + hi);
-  for (const std::string law : {"J^-2 b", "isochoric"})
+  const double                   lz = 0.5 * (lo + hi);
+  const double                   k0 = 2e-3, kappa = 2., M = 1.5;
+  const std::vector<std::string> none,
+    holmes_mow = {"Material/Permeability/Law=Holmes-Mow",
+                  "Material/Permeability/Holmes-Mow/k0=" + std::to_string(k0),
+                  "Material/Permeability/Holmes-Mow/kappa=" + std::to_string(kappa),
+                  "Material/Permeability/Holmes-Mow/M=" + std::to_string(M)};
+  for (const std::string law : {"J^-2 b", "isochoric", "Holmes-Mow"})
     {
       std::ostringstream prm;
       prm << R"(
@@ -396,7 +403,7 @@ subsection Output
   set Boundary reports = 5
 end
 )";
-      const RunSummary        s    = run_text(prm.str());
+      const RunSummary        s    = run_text(prm.str(), law == "Holmes-Mow" ? holmes_mow : none);
       const std::size_t       last = s.boundaries.rows.size() - 1;
       const double            Q    = s.boundaries.at(last, "b5_Q");
       const double            J    = s.probes.at(last, "c_J");
@@ -404,7 +411,13 @@ end
                                                         ref::PermeabilityLaw::as_printed,
                                    p0,
                                    p1};
-      const double Q_exact = ref::steady_permeation_flux(perm, ls, lz, dp, 1.); // per unit area
+      // Holmes-Mow: K_zz = J C^-1_zz k = (ls^2 / lz) k0 ((J - phi_s)/(1 - phi_s))^kappa
+      // exp(M (J^2 - 1)/2) at J = ls^2 lz, phi_s = 0.2 (the default solid volume fraction).
+      const double Jh      = ls * ls * lz;
+      const double Q_exact = law == "Holmes-Mow" ?
+                               ls * ls / lz * k0 * std::pow((Jh - 0.2) / 0.8, kappa) *
+                                 std::exp(0.5 * M * (Jh * Jh - 1.)) * dp :
+                               ref::steady_permeation_flux(perm, ls, lz, dp, 1.); // per unit area
       std::cout << law << ": flux " << Q << " vs closed form " << Q_exact << " (rel "
                 << (Q - Q_exact) / Q_exact << "), lambda_z " << J / (ls * ls) << " vs " << lz
                 << std::endl;

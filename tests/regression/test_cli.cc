@@ -127,6 +127,24 @@ TEST(BadInput, OutOfRangeValue)
     {"mu", "-1"});
 }
 
+// Requirement: a registered law's parameters are checked like the others: a Holmes-Mow
+// exponent out of its range is named with its subsection, and a law no registry holds is
+// refused with the laws there are.
+TEST(BadInput, TransportLawParameters)
+{
+  const fs::path d = scratch("law-range");
+  write(d / "ok.prm", small_case);
+  expect_one_clear_error(run_cli("check " + (d / "ok.prm").string() +
+                                   " --set \"Material/Permeability/Law=Holmes-Mow\" --set "
+                                   "\"Material/Permeability/Holmes-Mow/kappa=-1\"",
+                                 d),
+                         {"Holmes-Mow", "kappa", "-1"});
+  expect_one_clear_error(run_cli("check " + (d / "ok.prm").string() +
+                                   " --set \"Material/Permeability/Law=Carman-Kozeny\"",
+                                 d),
+                         {"Law", "Carman-Kozeny", "J^-2 b", "isochoric", "Holmes-Mow"});
+}
+
 // Requirement: a missing parameter file and a missing mesh file are reported by name.
 TEST(BadInput, MissingFiles)
 {

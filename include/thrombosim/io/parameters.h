@@ -10,12 +10,18 @@
  */
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace dealii
 {
   class ParameterHandler;
+}
+
+namespace thrombosim::materials
+{
+  class TransportLaw;
 }
 
 namespace thrombosim
@@ -110,12 +116,11 @@ namespace thrombosim
     struct Solute
     {
       std::string name;
-      double      molar_mass = 80.;   // kDa = ug/nmol
-      double      d0         = 0.;    // mm^2/s
-      double      d1         = 0.;    // mm^2/s
-      bool        isochoric  = false; // d = d0 I + d1 J^-2/3 b instead of J^-2 b
-      double      d_free     = 0.;    // mm^2/s; 0 on input means d0 + d1
-      double      initial    = 0.;    // nmol/mm^3
+      double      molar_mass = 80.; // kDa = ug/nmol
+      /** d(J, b, phi_s) (Diffusivity law, d0, d1 ...), mm^2/s. */
+      std::shared_ptr<const materials::TransportLaw> diffusivity;
+      double d_free  = 0.; // mm^2/s; 0 on input means the reference value of d
+      double initial = 0.; // nmol/mm^3
       std::vector<std::pair<unsigned int, double>> initial_by_region; // (material id, c)
       bool held_fixed = false; // c = initial everywhere, always
     };
@@ -130,12 +135,11 @@ namespace thrombosim
 
     struct Material
     {
-      double      mu               = 0.0038;
-      double      lambda           = 0.058;
-      double      phi_s0           = 0.2;
-      std::string permeability_law = "J^-2 b";
-      double      p0               = 0.;
-      double      p1               = 0.91;
+      double mu     = 0.0038;
+      double lambda = 0.058;
+      double phi_s0 = 0.2;
+      /** k(J, b, phi_s) (Permeability/Law, p0, p1 ...), mm^4/(N s). */
+      std::shared_ptr<const materials::TransportLaw> permeability;
     } material;
 
     /** One fibre family of the thrombus (MODEL.md sections 3, 4, 6). */

@@ -10,7 +10,7 @@
  *   p   = p-tilde + R theta Phi sum_i c_i
  *   w   = -k (grad p-tilde + R theta sum_i (d_i / d_free_i) grad c_i)          (spatial)
  *   j_i = d_i (-phi_w grad c_i + (c_i / d_free_i) w),   phi_w = 1 - phi_r^s / J
- *   k   = p0 I + p1 J^(m-1) b,   d_i = d0_i I + d1_i J^(m_i-1) b   (materials/permeability.h)
+ *   k(J, b, phi_s), d_i(J, b, phi_s)   (materials/transport_law.h: eqs. 16, 17 or a registered law)
  *
  * with grad = F^-T Grad, and the referential fluxes W = J F^-1 w, J_i = J F^-1 j_i. Outputs
  * (their offsets, and those of the inputs, in physics/point_layout.h):
@@ -26,11 +26,12 @@
  * of all u-p-c couplings), and the tests compare those with finite differences.
  */
 
-#include <thrombosim/materials/permeability.h>
+#include <thrombosim/materials/transport_law.h>
 #include <thrombosim/physics/point_layout.h>
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace thrombosim::physics
@@ -38,19 +39,19 @@ namespace thrombosim::physics
   /** Transport properties of one solute. */
   struct SoluteTransport
   {
-    /** d = d0 I + d1 J^(m-1) b, mm^2/s (eq. 17). */
-    materials::StrainDependentTensor diffusivity;
+    /** d(J, b, phi_s), mm^2/s (eq. 17). */
+    std::shared_ptr<const materials::TransportLaw> diffusivity;
     /** Free diffusivity, mm^2/s (> 0). */
     double d_free = 0.;
   };
 
   struct MixtureTransport
   {
-    /** k = p0 I + p1 J^(m-1) b, mm^4/(N s) (eq. 16). */
-    materials::StrainDependentTensor permeability;
-    double                           R_theta     = 8.314e-6 * 310.; ///< R theta, N mm/nmol
-    double                           R_theta_Phi = 8.314e-6 * 310.; ///< R theta Phi
-    std::vector<SoluteTransport>     solutes;
+    /** k(J, b, phi_s), mm^4/(N s) (eq. 16). */
+    std::shared_ptr<const materials::TransportLaw> permeability;
+    double                       R_theta     = 8.314e-6 * 310.; ///< R theta, N mm/nmol
+    double                       R_theta_Phi = 8.314e-6 * 310.; ///< R theta Phi
+    std::vector<SoluteTransport> solutes;
   };
 
   /**
@@ -96,6 +97,7 @@ namespace thrombosim::physics
       for (unsigned int c = 0; c < 3; ++c)
         b[a][c] = F[a][0] * F[c][0] + F[a][1] * F[c][1] + F[a][2] * F[c][2];
     const Number phi_w = 1. - phi_s / J;
+    const Number phi(phi_s); // the laws take one number type
 
     // grad = F^-T Grad: (grad)_a = sum_B F_inv[B][a] Grad_B
     auto spatial = [&](const unsigned int offset) {
@@ -124,12 +126,12 @@ namespace thrombosim::physics
         grad_c[i]                = spatial(L.grad_c(i));
         if (t.R_theta != 0.)
           {
-            const V3 dg = s.diffusivity.apply(J, b, grad_c[i]);
+            const V3 dg = s.diffusivity->apply(J, phi, b, grad_c[i]);
             for (unsigned int a = 0; a < 3; ++a)
               drive[a] += (t.R_theta / s.d_free) * dg[a];
           }
       }
-    V3 w = t.permeability.apply(J, b, drive);
+    V3 w = t.permeability->apply(J, phi, b, drive);
     for (unsigned int a = 0; a < 3; ++a)
       w[a] = -w[a];
 
@@ -149,7 +151,7 @@ namespace thrombosim::physics
         V3 v;
         for (unsigned int a = 0; a < 3; ++a)
           v[a] = -phi_w * grad_c[i][a] + (c / s.d_free) * w[a];
-        const V3 Jr = pull_back(s.diffusivity.apply(J, b, v));
+        const V3 Jr = pull_back(s.diffusivity->apply(J, phi, b, v));
         for (unsigned int a = 0; a < 3; ++a)
           out[L.solute_flux(i) + a] = Jr[a];
       }
