@@ -35,11 +35,13 @@ add_library(thrombosim_lib
   source/assembly/discretisation.cc
   source/assembly/boundary_conditions.cc
   source/assembly/mixture_assembler.cc
+  source/assembly/mixture_assembler_matrix.cc
   source/assembly/wall_cell.cc
   source/solvers/block_preconditioner.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
+  source/io/checkpoint_folders.cc
   source/io/collective.cc
   source/io/fit_parameters.cc
   source/io/material_parameters.cc
@@ -64,7 +66,9 @@ add_library(thrombosim_lib
   source/problems/mixture_problem_diagnostics.cc
   source/problems/mixture_problem_setup.cc
   source/problems/material_point.cc
+  source/problems/material_point_output.cc
   source/problems/fit.cc
+  source/problems/fit_output.cc
   source/problems/vessel_mesh.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)

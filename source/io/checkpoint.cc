@@ -12,6 +12,8 @@
 #include <thrombosim/io/collective.h>
 #include <thrombosim/io/parameters.h>
 
+#include "checkpoint_internal.h"
+
 #include <algorithm>
 #include <boost/archive/binary_iarchive.hpp>
 #include <boost/archive/binary_oarchive.hpp>
@@ -118,7 +120,8 @@ namespace thrombosim
   {
     /** Raised when the layout of the payload changes; older checkpoints are then refused. */
     constexpr unsigned int format_version = 2; // 2: the rate coefficients at t_n
-    const std::string      magic          = "thrombosim checkpoint";
+    using checkpoint_internal::is_own_checkpoint;
+    using checkpoint_internal::magic;
 
     std::uint64_t
     fnv1a(const std::string &s, std::uint64_t h = 1469598103934665603ull)
@@ -225,42 +228,6 @@ namespace thrombosim
       return folder + "/rank-" + Utilities::int_to_string(rank, 4) + ".ckpt";
     }
 
-    /**
-     * Whether @p folder is one of this program's checkpoints, complete (step-NNNNNNNN) or
-     * interrupted (step-NNNNNNNN.partial): nothing in it but rank files (rank-RRRR.ckpt), at
-     * least one of them with the checkpoint header (the others may be damaged: reading says
-     * so), or, for an interrupted write, rank files still empty. Anything else in checkpoints/
-     * is not ours and is never removed.
-     */
-    bool
-    is_own_checkpoint(const std::filesystem::path &folder)
-    {
-      std::error_code ec;
-      std::string     name = folder.filename().string();
-      const bool partial   = name.size() > 8 && name.compare(name.size() - 8, 8, ".partial") == 0;
-      if (partial)
-        name.resize(name.size() - 8);
-      if (name.size() != 13 || name.rfind("step-", 0) != 0 ||
-          name.find_first_not_of("0123456789", 5) != std::string::npos ||
-          std::filesystem::is_symlink(folder, ec) || !std::filesystem::is_directory(folder, ec))
-        return false;
-      bool headed = false, all_empty = true;
-      for (const auto &e : std::filesystem::directory_iterator(folder, ec))
-        {
-          const std::string f = e.path().filename().string();
-          if (e.is_symlink(ec) || !e.is_regular_file(ec) || f.size() != 14 ||
-              f.rfind("rank-", 0) != 0 || e.path().extension() != ".ckpt" ||
-              f.find_first_not_of("0123456789", 5) != 9)
-            return false;
-          std::ifstream in(e.path(), std::ios::binary);
-          std::string   first;
-          std::getline(in, first);
-          headed    = headed || first.rfind(magic, 0) == 0;
-          all_empty = all_empty && e.file_size(ec) == 0;
-        }
-      return !ec && (headed || (partial && all_empty));
-    }
-
     void
     sync_path(const std::string &path)
     {
@@ -357,51 +324,6 @@ namespace thrombosim
     , par(par)
     , fingerprint(parameters_fingerprint(prm_text))
   {}
-
-
-
-  template <int dim>
-  std::vector<std::string>
-  Checkpoints<dim>::list(const std::string &run_dir)
-  {
-    std::vector<std::string> found;
-    std::error_code          ec;
-    const std::string        base = run_dir + "/checkpoints";
-    if (!std::filesystem::is_directory(base, ec))
-      return found;
-    for (const auto &e : std::filesystem::directory_iterator(base, ec))
-      {
-        if (e.path().extension() != ".partial" && is_own_checkpoint(e.path()))
-          found.push_back(e.path().string());
-      }
-    std::sort(found.rbegin(), found.rend());
-    return found;
-  }
-
-
-
-  template <int dim>
-  std::vector<std::string>
-  Checkpoints<dim>::remove_all_own(const std::string &run_dir)
-  {
-    std::vector<std::string>    kept;
-    std::error_code             ec;
-    const std::filesystem::path base = run_dir + "/checkpoints";
-    if (!std::filesystem::is_directory(base, ec))
-      return kept;
-    std::vector<std::filesystem::path> own;
-    for (const auto &e : std::filesystem::directory_iterator(base, ec))
-      if (is_own_checkpoint(e.path()))
-        own.push_back(e.path());
-      else
-        kept.push_back(e.path().filename().string());
-    for (const auto &p : own)
-      std::filesystem::remove_all(p, ec);
-    if (kept.empty())
-      std::filesystem::remove(base, ec);
-    std::sort(kept.begin(), kept.end());
-    return kept;
-  }
 
 
 

@@ -44,6 +44,8 @@
 #include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/problems/material_point.h>
 
+#include "material_point_internal.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -59,32 +61,6 @@ namespace thrombosim
 {
   namespace
   {
-    using dealii::SymmetricTensor;
-    using dealii::Tensor;
-    namespace mat = materials;
-
-    constexpr unsigned int n_dir = mat::n_microsphere_directions;
-
-    /** Everything one evaluation of the point gives at a deformation gradient F. */
-    struct PointResponse
-    {
-      Tensor<2, 3>                  F;
-      SymmetricTensor<2, 3>         C;
-      double                        J = 1.;
-      mat::StressResponse<double>   r;
-      mat::ReactionResponse<double> reaction;
-      Tensor<2, 3>                  sigma;
-    };
-
-    /** The loads of one instant: concentrations, active tension, reaction step. */
-    struct Loads
-    {
-      double c_pl     = 0.;
-      double c_fb     = 0.;
-      double T_a      = 0.;
-      double dt_react = 0.;
-    };
-
     std::string
     format_number(const double x)
     {
@@ -133,72 +109,12 @@ namespace thrombosim
         }
       return true;
     }
-
-    /**
-     * The driver. Owns the parameters, the load curves, the material (the same composition
-     * as the finite-element problem's) and the one point state.
-     */
-    class MaterialPointDriver final
-    {
-    public:
-      MaterialPointDriver(const Parameters &par, const std::string &where, const bool quiet);
-
-      PointSummary
-      run(const std::string &parameter_text);
-
-    private:
-      const Parameters               par;
-      const std::string              where; // the input's name, for messages
-      const bool                     quiet;
-      LoadCurveRegistry              curves;
-      const physics::MixtureMaterial material;
-      mat::ReactiveFibreParameters   fibre_parameters;
-      /** The reactive fibres of the material, or null. */
-      const mat::ReactiveFibreMatrix *matrix = nullptr;
-      mat::ReactiveFibrePointState    state;
-      double                          c_pl_base = 0., c_fb_base = 0.;
-      double                          tau_f = 0., tau_c = 0.;
-      bool                            full_F = false;
-      Tensor<2, 3>                    F_given;
-      std::vector<unsigned int>       stress_axes;
-      std::array<bool, 3>             stress_controlled{{false, false, false}};
-      /** The current stretches (diagonal F); the stress-controlled ones are the guess. */
-      std::array<double, 3> lambda{{1., 1., 1.}};
-      PointSummary          summary;
-
-      Loads
-      loads(const double t, const double dt_react) const;
-
-      /** Stretches of the stretch-controlled axes (diagonal F) at @p t. */
-      void
-      prescribe_stretches(const double t);
-
-      PointResponse
-      evaluate(const Tensor<2, 3> &F, const Loads &l, const bool store_trial);
-
-      /** The equilibrium of the step ending at @p t: F and the stress, trial state stored. */
-      PointResponse
-      solve(const double t, const Loads &l);
-
-      void
-      set_up_tables();
-
-      void
-      record(const double t, const PointResponse &p, const Loads &l);
-
-      /**
-       * Writes parameters.prm and the heads of the CSV files (rank 0, unless the output
-       * directory is empty); record() then appends each row as it is computed.
-       */
-      void
-      open_files(const std::string &parameter_text);
-
-      /** The CSV files in the order point, fibrin, collagen, fibrin_rate, collagen_rate. */
-      std::vector<std::unique_ptr<AppendedFile>> files;
-    };
+  } // namespace
 
 
 
+  namespace point_internal
+  {
     MaterialPointDriver::MaterialPointDriver(const Parameters  &par_in,
                                              const std::string &where_in,
                                              const bool         quiet_in)
@@ -479,147 +395,6 @@ namespace thrombosim
 
 
 
-    void
-    MaterialPointDriver::set_up_tables()
-    {
-      summary.point.columns = {
-        "time",     "t_over_tau_f", "t_over_tau_c", "lambda_x",    "lambda_y", "lambda_z",
-        "J",        "sigma_xx",     "sigma_yy",     "sigma_zz",    "sigma_xy", "sigma_xz",
-        "sigma_yz", "S_xx",         "S_yy",         "S_zz",        "rho_f",    "rho_c",
-        "phi_s",    "c_pl",         "c_fb",         "generations", "bytes"};
-      std::vector<std::string> columns{"time"};
-      for (unsigned int b = 0; b < n_dir; ++b)
-        {
-          std::ostringstream s;
-          s << 'd' << std::setw(2) << std::setfill('0') << b + 1;
-          columns.push_back(s.str());
-        }
-      for (Table *t :
-           {&summary.fibrin, &summary.collagen, &summary.fibrin_rate, &summary.collagen_rate})
-        t->columns = columns;
-    }
-
-
-
-    void
-    MaterialPointDriver::record(const double t, const PointResponse &p, const Loads &l)
-    {
-      const auto &rule = mat::microsphere_rule();
-      const auto &prm  = fibre_parameters;
-      // The history is committed: its densities are those of the end of the step.
-      double rho_f = 0., rho_c = 0.;
-      if (matrix)
-        {
-          rho_f = state.old.fibrin.total_density(rule);
-          rho_c = state.old.collagen.total_density(rule);
-        }
-      const double             phi_s  = matrix ? state.old.phi_s : par.material.phi_s0;
-      const mat::HistoryMemory memory = matrix ? state.old.collagen.memory() : mat::HistoryMemory();
-      summary.point.rows.push_back({t,
-                                    tau_f > 0. ? t / tau_f : 0.,
-                                    tau_c > 0. ? t / tau_c : 0.,
-                                    p.F[0][0],
-                                    p.F[1][1],
-                                    p.F[2][2],
-                                    p.J,
-                                    p.sigma[0][0],
-                                    p.sigma[1][1],
-                                    p.sigma[2][2],
-                                    p.sigma[0][1],
-                                    p.sigma[0][2],
-                                    p.sigma[1][2],
-                                    p.r.S[0][0],
-                                    p.r.S[1][1],
-                                    p.r.S[2][2],
-                                    rho_f,
-                                    rho_c,
-                                    phi_s,
-                                    l.c_pl,
-                                    l.c_fb,
-                                    double(memory.n_generations),
-                                    double(matrix ? state.memory().bytes : 0)});
-
-      // Instantaneous rates at the end-of-step state (MODEL.md section 4), with the rate
-      // laws' max(c, 0); zero while the reactions are off.
-      const bool          on = t > par.thrombus.reactions_start;
-      std::vector<double> fibrin{t}, collagen{t}, fibrin_rate{t}, collagen_rate{t};
-      for (unsigned int b = 0; b < n_dir; ++b)
-        {
-          const double rf = matrix ? state.old.fibrin.rho[b] : 0.;
-          const double rc = matrix ? state.old.collagen.rho[b] : 0.;
-          const double IV = mat::internal::contract(p.C, rule.M[b]);
-          fibrin.push_back(rf);
-          collagen.push_back(rc);
-          double df = 0., dc = 0.;
-          if (matrix && on)
-            {
-              df = mat::fibrin_rate(prm.fibrin_kinetics, IV, l.c_pl, rf);
-              dc = mat::collagen_rate(
-                prm.collagen_kinetics, prm.collagen.rho0, p.J - phi_s, IV, l.c_fb, rc);
-            }
-          fibrin_rate.push_back(df);
-          collagen_rate.push_back(dc);
-        }
-      summary.fibrin.rows.push_back(fibrin);
-      summary.collagen.rows.push_back(collagen);
-      summary.fibrin_rate.rows.push_back(fibrin_rate);
-      summary.collagen_rate.rows.push_back(collagen_rate);
-
-      if (!files.empty())
-        {
-          const Table *tables[5] = {&summary.point,
-                                    &summary.fibrin,
-                                    &summary.collagen,
-                                    &summary.fibrin_rate,
-                                    &summary.collagen_rate};
-          for (unsigned int i = 0; i < 5; ++i)
-            {
-              // The row as table_csv() writes it: one number format for every file.
-              Table row;
-              row.rows.push_back(tables[i]->rows.back());
-              const std::string text = table_csv(row);
-              files[i]->append(text.substr(text.find('\n') + 1));
-            }
-        }
-    }
-
-
-
-    void
-    MaterialPointDriver::open_files(const std::string &parameter_text)
-    {
-      if (par.output.directory.empty() ||
-          dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
-        return;
-      namespace fs = std::filesystem;
-      make_directory(par.output.directory);
-      if (!parameter_text.empty())
-        write_atomically(par.output.directory + "/parameters.prm", parameter_text);
-      // A relative Output file is in the output directory, an absolute one where it says.
-      const fs::path    file      = fs::path(par.point.output_file).is_absolute() ?
-                                      fs::path(par.point.output_file) :
-                                      fs::path(par.output.directory) / par.point.output_file;
-      const std::string parameter = "Point/Output file";
-      if (file.has_parent_path())
-        make_directory(file.parent_path().string(), parameter);
-      files.push_back(
-        std::make_unique<AppendedFile>(file.string(), table_csv(summary.point), parameter));
-
-      // point.csv -> point_fibrin.csv, ...
-      std::string stem = file.string();
-      if (stem.size() > 4 && stem.substr(stem.size() - 4) == ".csv")
-        stem.resize(stem.size() - 4);
-      for (const auto &[table, suffix] :
-           {std::make_pair(&summary.fibrin, "_fibrin.csv"),
-            std::make_pair(&summary.collagen, "_collagen.csv"),
-            std::make_pair(&summary.fibrin_rate, "_fibrin_rate.csv"),
-            std::make_pair(&summary.collagen_rate, "_collagen_rate.csv")})
-        files.push_back(
-          std::make_unique<AppendedFile>(stem + suffix, direction_table_csv(*table), parameter));
-    }
-
-
-
     PointSummary
     MaterialPointDriver::run(const std::string &parameter_text)
     {
@@ -694,7 +469,7 @@ namespace thrombosim
       summary.wall_seconds = timer.wall_time();
       return summary;
     }
-  } // namespace
+  } // namespace point_internal
 
 
 
@@ -707,9 +482,8 @@ namespace thrombosim
       par.output.directory = options.output_directory;
     std::ostringstream text;
     prm.print_parameters(text, dealii::ParameterHandler::ShortPRM);
-    MaterialPointDriver driver(par,
-                               options.is_text ? std::string("parameter text") : options.input,
-                               options.quiet);
+    point_internal::MaterialPointDriver driver(
+      par, options.is_text ? std::string("parameter text") : options.input, options.quiet);
     return driver.run(text.str());
   }
 } // namespace thrombosim
