@@ -144,6 +144,10 @@ set_tests_properties(singleton PROPERTIES TIMEOUT 300 PROCESSORS 2)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
+# No file over 600 lines and no function over 80 but the listed exceptions, which may only
+# shrink (STYLE.md habit 13, doc/code_size.md).
+add_test(NAME code_size
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/check_code_size.py ${CMAKE_SOURCE_DIR})
 
 # Benchmarks: built with the project, run by scripts/bench, never by ctest.
 add_executable(bench_consolidation bench/bench_consolidation.cc)
