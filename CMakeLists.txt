@@ -38,11 +38,13 @@ add_library(thrombosim_lib
   source/assembly/discretisation.cc
   source/assembly/boundary_conditions.cc
   source/assembly/mixture_assembler.cc
+  source/assembly/mixture_assembler_matrix.cc
   source/assembly/wall_cell.cc
   source/solvers/block_preconditioner.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
+  source/io/checkpoint_folders.cc
   source/io/collective.cc
   source/io/fit_parameters.cc
   source/io/material_parameters.cc
@@ -68,7 +70,9 @@ add_library(thrombosim_lib
   source/problems/mixture_problem_diagnostics.cc
   source/problems/mixture_problem_setup.cc
   source/problems/material_point.cc
+  source/problems/material_point_output.cc
   source/problems/fit.cc
+  source/problems/fit_output.cc
   source/problems/vessel_mesh.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
@@ -144,6 +148,10 @@ set_tests_properties(singleton PROPERTIES TIMEOUT 300 PROCESSORS 2)
 
 # Formatting is part of the test suite (STYLE.md, habit 9).
 add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
+# No file over 600 lines and no function over 80 but the listed exceptions, which may only
+# shrink (STYLE.md habit 13, doc/code_size.md).
+add_test(NAME code_size
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/check_code_size.py ${CMAKE_SOURCE_DIR})
 
 # Benchmarks: built with the project, run by scripts/bench, never by ctest.
 add_executable(bench_consolidation bench/bench_consolidation.cc)
