@@ -88,13 +88,8 @@ namespace thrombosim
   MixtureAssembler<dim>::evaluate_point(const dealii::Vector<double>      &values,
                                         const std::vector<Tensor<1, dim>> &gradients,
                                         const double                       R,
-                                        physics::PointHistory             *h,
-                                        const double                       react_dt,
-                                        const double                       T_a,
-                                        const bool                         write_trial,
-                                        const bool                         derivatives,
-                                        physics::PointEvaluation          &e,
-                                        const bool                         solid) const
+                                        const physics::PointRequest       &request,
+                                        physics::PointEvaluation          &e) const
   {
     // Point inputs x = (F, p, Grad p, c_i, Grad c_i), 3D-embedded (PointLayout).
     const physics::PointLayout &L = material.layout();
@@ -119,7 +114,7 @@ namespace thrombosim
         for (unsigned int a = 0; a < 3; ++a)
           e.x[L.grad_c(k) + a] = a < dim ? gradients[dim + 1 + k][a] : 0.;
       }
-    material.evaluate(h, react_dt, T_a, write_trial, derivatives, e, solid);
+    material.evaluate(request, e);
   }
 
 
@@ -254,23 +249,18 @@ namespace thrombosim
     const auto hist = history.get_data(cell);
     for (unsigned int q = 0; q < nq; ++q)
       {
-        const Point<dim> &x = fv.quadrature_point(q);
-        const double      R = x[0];
-        const double      w = fv.JxW(q) * disc.weight(x);
-        evaluate_point(vals[q],
-                       grads[q],
-                       R,
-                       hist[q].get(),
-                       step.reaction_dt,
-                       step.T_a,
-                       true,
-                       with_matrix,
-                       e,
-                       disc.is_solid(cell));
-        Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
-        for (unsigned int a = 0; a < 3; ++a)
-          for (unsigned int b = 0; b < 3; ++b)
-            P[a][b] += e.out[L.P_fluid + 3 * a + b];
+        const Point<dim>     &x = fv.quadrature_point(q);
+        const double          R = x[0];
+        const double          w = fv.JxW(q) * disc.weight(x);
+        physics::PointRequest request;
+        request.history     = hist[q].get();
+        request.reaction_dt = step.reaction_dt;
+        request.T_a         = step.T_a;
+        request.write_trial = true;
+        request.derivatives = with_matrix;
+        request.solid       = disc.is_solid(cell);
+        evaluate_point(vals[q], grads[q], R, request, e);
+        const Tensor<2, 3>         P  = e.first_piola(L);
         const std::vector<double> &sn = hist[q]->storage_n;
 
         for (unsigned int i = 0; i < n; ++i)

@@ -88,27 +88,20 @@ namespace thrombosim
             fv.get_function_values(ghosted, v);
             fv.get_function_gradients(ghosted, g);
             physics::PointEvaluation e;
-            assembler.evaluate_point(v[0],
-                                     g[0],
-                                     std::max(x[0], 0.), // the axis: embed_gradient's limit
-                                     nullptr,
-                                     0.,
-                                     0.,
-                                     false,
-                                     false,
-                                     e,
-                                     disc.is_solid(cp.first));
+            physics::PointRequest    probe; // no history: the ground substance's response
+            probe.solid = disc.is_solid(cp.first);
+            // R: the axis is embed_gradient's limit.
+            assembler.evaluate_point(v[0], g[0], std::max(x[0], 0.), probe, e);
             double *out = &local[k * n_per_probe];
             for (unsigned int a = 0; a <= dim; ++a)
               out[a] = v[0][a];
-            out[dim + 1]                   = e.J;
-            const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+            out[dim + 1]  = e.J;
+            const auto bb = materials::matrix3(symmetrize(e.F * transpose(e.F)));
             for (unsigned int s = 0; s < disc.n_solutes; ++s)
               {
-                const auto &st       = material.transport().solutes[s];
-                out[dim + 2 + 2 * s] = v[0][dim + 1 + s];
-                out[dim + 2 + 2 * s + 1] =
-                  st.diffusivity->component(e.J, e.phi_s, materials::matrix3(bb), zz);
+                const auto &st           = material.transport().solutes[s];
+                out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
+                out[dim + 2 + 2 * s + 1] = st.diffusivity->component(e.J, e.phi_s, bb, zz);
               }
             if (material.fibres() && !disc.is_solid(cp.first))
               {
@@ -387,11 +380,7 @@ namespace thrombosim
                 near = false;
             if (!near)
               continue;
-            Tensor<2, 3> P = F * Tensor<2, 3>(e.S);
-            for (unsigned int a = 0; a < 3; ++a)
-              for (unsigned int b = 0; b < 3; ++b)
-                P[a][b] += e.out[L.P_fluid + 3 * a + b];
-            const Tensor<2, 3> sigma = (1. / e.J) * (P * transpose(F));
+            const Tensor<2, 3> sigma = e.cauchy(L);
             Tensor<1, 3>       n     = transpose(invert(F)) * normals[f];
             n /= n.norm();
             const Tensor<1, 3> t  = sigma * n;

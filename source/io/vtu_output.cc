@@ -108,11 +108,7 @@ namespace thrombosim
             acc[n_fib0 + 3] += (m[0] > 0. ? ml[0] / m[0] : 1.) * w;
             acc[n_fib0 + 4] += (m[1] > 0. ? ml[1] / m[1] : lp2 > 0. ? std::sqrt(lp2) : 1.) * w;
           }
-        Tensor<2, 3> P = e.F * Tensor<2, 3>(e.S);
-        for (unsigned int a = 0; a < 3; ++a)
-          for (unsigned int b = 0; b < 3; ++b)
-            P[a][b] += e.out[L.P_fluid + 3 * a + b];
-        const Tensor<2, 3> sigma   = (1. / e.J) * (P * transpose(e.F));
+        const Tensor<2, 3> sigma   = e.cauchy(L);
         double             p_total = v[dim];
         for (unsigned int k = 0; k < disc.n_solutes; ++k)
           p_total += material.transport().R_theta_Phi * v[dim + 1 + k];
@@ -127,7 +123,7 @@ namespace thrombosim
         const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
         for (unsigned int d = 0; d < dim; ++d)
           acc[2 + n_sig + d] += wflux[d] * w;
-        const SymmetricTensor<2, 3> bb = symmetrize(e.F * transpose(e.F));
+        const auto bb = materials::matrix3(symmetrize(e.F * transpose(e.F)));
         for (unsigned int k = 0; k < disc.n_solutes; ++k)
           {
             Tensor<1, 3> Jk;
@@ -136,9 +132,8 @@ namespace thrombosim
             const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
             for (unsigned int d = 0; d < dim; ++d)
               acc[n_base + k * (dim + 1) + d] += jk[d] * w;
-            const auto &st = material.transport().solutes[k];
-            acc[n_base + k * (dim + 1) + dim] +=
-              st.diffusivity->component(e.J, e.phi_s, materials::matrix3(bb), zz) * w;
+            const materials::TransportLaw &dk = *material.transport().solutes[k].diffusivity;
+            acc[n_base + k * (dim + 1) + dim] += dk.component(e.J, e.phi_s, bb, zz) * w;
           }
       },
       [&](const auto &cell) {

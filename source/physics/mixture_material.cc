@@ -152,16 +152,16 @@ namespace thrombosim::physics
 
 
   void
-  MixtureMaterial::evaluate(PointHistory    *h,
-                            const double     react_dt,
-                            const double     T_a,
-                            const bool       write_trial,
-                            const bool       derivatives,
-                            PointEvaluation &e,
-                            const bool       solid) const
+  MixtureMaterial::evaluate(const PointRequest &request, PointEvaluation &e) const
   {
-    const unsigned int N = L.n_solutes;
-    e.J                  = determinant(e.F);
+    PointHistory *const h           = request.history;
+    const double        react_dt    = request.reaction_dt;
+    const double        T_a         = request.T_a;
+    const bool          write_trial = request.write_trial;
+    const bool          derivatives = request.derivatives;
+    const bool          solid       = request.solid;
+    const unsigned int  N           = L.n_solutes;
+    e.J                             = determinant(e.F);
     if (!std::isfinite(e.J) || !(e.J > 0.))
       throw PhysicsError("inadmissible state: J = " + fmt(e.J) + " (element inverted)");
     for (unsigned int k = 0; k < N; ++k)

@@ -119,13 +119,8 @@ namespace thrombosim
     evaluate_point(const dealii::Vector<double>              &values,
                    const std::vector<dealii::Tensor<1, dim>> &gradients,
                    const double                               R,
-                   physics::PointHistory                     *h,
-                   const double                               react_dt,
-                   const double                               T_a,
-                   const bool                                 write_trial,
-                   const bool                                 derivatives,
-                   physics::PointEvaluation                  &e,
-                   const bool                                 solid) const;
+                   const physics::PointRequest               &request,
+                   physics::PointEvaluation                  &e) const;
 
     const physics::PointHistory &
     point_history(const typename dealii::Triangulation<dim>::cell_iterator &cell,
@@ -306,16 +301,13 @@ namespace thrombosim
             evaluate_wall_cell(cell, fv, ghosted, false, sc.wall);
           for (unsigned int q = 0; q < nq; ++q)
             {
-              evaluate_point(vals[q],
-                             grads[q],
-                             fv.quadrature_point(q)[0],
-                             hist[q].get(),
-                             react_dt,
-                             T_a,
-                             write_trial,
-                             false,
-                             e,
-                             disc.is_solid(cell));
+              physics::PointRequest request;
+              request.history     = hist[q].get();
+              request.reaction_dt = react_dt;
+              request.T_a         = T_a;
+              request.write_trial = write_trial;
+              request.solid       = disc.is_solid(cell);
+              evaluate_point(vals[q], grads[q], fv.quadrature_point(q)[0], request, e);
               if (wall)
                 set_wall_stress(q, sc.wall, e);
               point(cell, fv, q, vals[q], e, *hist[q]);

@@ -50,6 +50,44 @@ namespace thrombosim::physics
     SymmetricTensor<4, 3>               CC;
     std::vector<double>                 x, out, D, D_phi;
     materials::ReactionResponse<double> reaction;
+
+    /** The total first Piola stress P = F S + P_fluid (the solid's and the fluid's parts). */
+    Tensor<2, 3>
+    first_piola(const PointLayout &L) const
+    {
+      Tensor<2, 3> P = F * Tensor<2, 3>(S);
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int b = 0; b < 3; ++b)
+          P[a][b] += out[L.P_fluid + 3 * a + b];
+      return P;
+    }
+
+    /** The total Cauchy stress sigma = P F^T / J. */
+    Tensor<2, 3>
+    cauchy(const PointLayout &L) const
+    {
+      return (1. / J) * (first_piola(L) * transpose(F));
+    }
+  };
+
+  /** What MixtureMaterial::evaluate is asked to do at a point. */
+  struct PointRequest
+  {
+    /** The point's history; null at probes: ground substance only. */
+    PointHistory *history = nullptr;
+    /** The fibres react over this time [s]. */
+    double reaction_dt = 0.;
+    /** The active tension now [MPa]. */
+    double T_a = 0.;
+    /** The fibres write their end-of-step values to the trial block. */
+    bool write_trial = false;
+    /** D = d out / d (x, phi_s) as well (forward AD). */
+    bool derivatives = false;
+    /**
+     * The solid regions' law alone: for the decoupled wall the pointwise law (the
+     * three-field element's condensed pressure is the assembler's, see MixtureAssembler).
+     */
+    bool solid = false;
   };
 
   class MixtureMaterial
@@ -138,22 +176,12 @@ namespace thrombosim::physics
                    materials::ReactionResponse<double> &reaction) const;
 
     /**
-     * Everything at one point with inputs e.x (PointLayout; e.F must match): @p h the point's
-     * history (null at probes: ground substance only); the fibres react over @p react_dt and
-     * write their end-of-step values to the trial block if @p write_trial; T_a the active
-     * tension now. With @p solid, the solid regions' law alone: for the decoupled wall the
-     * pointwise law (the three-field element's condensed pressure is the assembler's, see
-     * MixtureAssembler). Throws PhysicsError for an inadmissible state (J <= 0, J <= phi_r^s, a
-     * concentration that is not finite).
+     * Everything at one point with inputs e.x (PointLayout; e.F must match), as @p request
+     * says (PointRequest). Throws PhysicsError for an inadmissible state (J <= 0,
+     * J <= phi_r^s, a concentration that is not finite).
      */
     void
-    evaluate(PointHistory    *h,
-             const double     react_dt,
-             const double     T_a,
-             const bool       write_trial,
-             const bool       derivatives,
-             PointEvaluation &e,
-             const bool       solid = false) const;
+    evaluate(const PointRequest &request, PointEvaluation &e) const;
 
     /** Commits the trial fibre state of a converged step. */
     void

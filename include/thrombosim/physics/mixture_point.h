@@ -54,6 +54,24 @@ namespace thrombosim::physics
     std::vector<SoluteTransport> solutes;
   };
 
+  /** F^-1 = cof(F)^T / J, written out for any number type. */
+  template <typename Number>
+  std::array<std::array<Number, 3>, 3>
+  inverse(const std::array<std::array<Number, 3>, 3> &F, const Number &J)
+  {
+    std::array<std::array<Number, 3>, 3> F_inv;
+    F_inv[0][0] = (F[1][1] * F[2][2] - F[1][2] * F[2][1]) / J;
+    F_inv[0][1] = (F[0][2] * F[2][1] - F[0][1] * F[2][2]) / J;
+    F_inv[0][2] = (F[0][1] * F[1][2] - F[0][2] * F[1][1]) / J;
+    F_inv[1][0] = (F[1][2] * F[2][0] - F[1][0] * F[2][2]) / J;
+    F_inv[1][1] = (F[0][0] * F[2][2] - F[0][2] * F[2][0]) / J;
+    F_inv[1][2] = (F[0][2] * F[1][0] - F[0][0] * F[1][2]) / J;
+    F_inv[2][0] = (F[1][0] * F[2][1] - F[1][1] * F[2][0]) / J;
+    F_inv[2][1] = (F[0][1] * F[2][0] - F[0][0] * F[2][1]) / J;
+    F_inv[2][2] = (F[0][0] * F[1][1] - F[0][1] * F[1][0]) / J;
+    return F_inv;
+  }
+
   /**
    * Evaluates the outputs at inputs @p x (layouts: PointLayout) and the referential
    * solid volume fraction @p phi_s (a number of the same type when the reactions make it depend
@@ -81,18 +99,8 @@ namespace thrombosim::physics
     const Number J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
                      F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
                      F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
-    // F^-1 = cof(F)^T / J
-    M3 F_inv;
-    F_inv[0][0] = (F[1][1] * F[2][2] - F[1][2] * F[2][1]) / J;
-    F_inv[0][1] = (F[0][2] * F[2][1] - F[0][1] * F[2][2]) / J;
-    F_inv[0][2] = (F[0][1] * F[1][2] - F[0][2] * F[1][1]) / J;
-    F_inv[1][0] = (F[1][2] * F[2][0] - F[1][0] * F[2][2]) / J;
-    F_inv[1][1] = (F[0][0] * F[2][2] - F[0][2] * F[2][0]) / J;
-    F_inv[1][2] = (F[0][2] * F[1][0] - F[0][0] * F[1][2]) / J;
-    F_inv[2][0] = (F[1][0] * F[2][1] - F[1][1] * F[2][0]) / J;
-    F_inv[2][1] = (F[0][1] * F[2][0] - F[0][0] * F[2][1]) / J;
-    F_inv[2][2] = (F[0][0] * F[1][1] - F[0][1] * F[1][0]) / J;
-    M3 b;
+    const M3 F_inv = inverse(F, J);
+    M3       b;
     for (unsigned int a = 0; a < 3; ++a)
       for (unsigned int c = 0; c < 3; ++c)
         b[a][c] = F[a][0] * F[c][0] + F[a][1] * F[c][1] + F[a][2] * F[c][2];
