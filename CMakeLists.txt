@@ -31,6 +31,7 @@ add_library(thrombosim_lib
   source/base/time_stepper.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
+  source/materials/decoupled_neo_hookean.cc
   source/materials/transport_laws.cc
   source/materials/transport_laws/power_law.cc
   source/materials/transport_laws/holmes_mow.cc

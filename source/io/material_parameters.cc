@@ -46,22 +46,20 @@ namespace thrombosim
   material_settings(const Parameters &p)
   {
     physics::MixtureMaterial::Settings s;
-    s.ground_mu        = p.material.mu;
-    s.ground_lambda    = p.material.lambda;
-    s.wall_mu          = p.solid_region.mu;
-    s.wall_lambda      = p.solid_region.lambda;
-    s.wall_law         = p.solid_region.law == Parameters::SolidRegion::Law::decoupled_neo_hookean ?
-                           physics::MixtureMaterial::Settings::WallLaw::decoupled_neo_hookean :
-                           physics::MixtureMaterial::Settings::WallLaw::neo_hookean;
-    s.wall_decoupled.G = p.solid_region.shear_modulus;
-    s.wall_decoupled.K = p.solid_region.bulk_modulus;
-    s.wall_decoupled.lambda_z = p.solid_region.axial_prestretch;
-    s.wall_axis               = p.axisymmetric ? 1 : 2;
-    s.phi_s0                  = p.material.phi_s0;
-    s.active_stress           = p.thrombus.active_stress;
-    s.transport.permeability  = p.material.permeability;
-    s.transport.R_theta       = p.solutes.gas_constant * p.solutes.temperature;
-    s.transport.R_theta_Phi   = s.transport.R_theta * p.solutes.osmotic_coefficient;
+    s.ground_mu      = p.material.mu;
+    s.ground_lambda  = p.material.lambda;
+    s.wall_mu        = p.solid_region.mu;
+    s.wall_lambda    = p.solid_region.lambda;
+    s.wall_law       = p.solid_region.law == Parameters::SolidRegion::Law::decoupled_neo_hookean ?
+                         physics::MixtureMaterial::Settings::WallLaw::decoupled_neo_hookean :
+                         physics::MixtureMaterial::Settings::WallLaw::neo_hookean;
+    s.wall_decoupled = p.solid_region.decoupled;
+    s.wall_axis      = p.axisymmetric ? 1 : 2;
+    s.phi_s0         = p.material.phi_s0;
+    s.active_stress  = p.thrombus.active_stress;
+    s.transport.permeability = p.material.permeability;
+    s.transport.R_theta      = p.solutes.gas_constant * p.solutes.temperature;
+    s.transport.R_theta_Phi  = s.transport.R_theta * p.solutes.osmotic_coefficient;
     for (const auto &sol : p.solutes.list)
       {
         physics::SoluteTransport st;

@@ -248,24 +248,11 @@ namespace thrombosim
             "(eq. 8). decoupled neo-Hookean: the venous wall of MODEL.md section 7, "
             "W = G/2 (J^-2/3 I1 - 3) + K/2 (ln J)^2 of F F^z with the axial prestretch F^z, "
             "with Shear modulus, Bulk modulus, Axial prestretch and Formulation.");
-    declare(prm,
-            "Shear modulus",
-            "0.1",
-            Double(min_shear_modulus, max_coefficient),
-            "G of the decoupled neo-Hookean wall [MPa], 1e-12 to 1e12 (Table 1 wall: 0.1).");
-    declare(prm,
-            "Bulk modulus",
-            "1000",
-            Double(min_shear_modulus, max_coefficient),
-            "K of the decoupled neo-Hookean wall [MPa], 1e-12 to 1e12 (Table 1 wall: 1000, "
-            "K/G = 1e4).");
-    declare(prm,
-            "Axial prestretch",
-            "1.0",
-            Double(0.1, 10),
-            "lambda^z of the decoupled neo-Hookean wall's reference configuration [-]: the "
-            "stress is that of F F^z, F^z = lambda^z N N + (lambda^z)^-1/2 (I - N N), N the "
-            "vessel axis (z; y of the axisymmetric r-z plane). 1: none; Table 1: 1.7.");
+    {
+      materials::DecoupledNeoHookeanParameters defaults;
+      parameters_internal::Declarer            declarer(prm);
+      defaults.parameters(declarer);
+    }
     declare(prm,
             "Formulation",
             "three-field",

@@ -174,22 +174,16 @@ namespace thrombosim
     p.material.lambda = prm.get_double("lambda");
     prm.leave_subsection();
     prm.enter_subsection("Solid region");
-    p.solid_region.mu               = prm.get_double("mu");
-    p.solid_region.lambda           = prm.get_double("lambda");
-    p.solid_region.law              = prm.get("Law") == "decoupled neo-Hookean" ?
-                                        Parameters::SolidRegion::Law::decoupled_neo_hookean :
-                                        Parameters::SolidRegion::Law::neo_hookean;
-    p.solid_region.shear_modulus    = prm.get_double("Shear modulus");
-    p.solid_region.bulk_modulus     = prm.get_double("Bulk modulus");
-    p.solid_region.axial_prestretch = prm.get_double("Axial prestretch");
-    p.solid_region.formulation      = prm.get("Formulation") == "displacement" ?
-                                        Parameters::SolidRegion::Formulation::displacement :
-                                        Parameters::SolidRegion::Formulation::three_field;
-    for (const auto &[name, value] : {std::make_pair("Shear modulus", p.solid_region.shear_modulus),
-                                      std::make_pair("Bulk modulus", p.solid_region.bulk_modulus)})
-      if (!(value > 0.))
-        throw InputError(std::string("Material/Solid region/") + name + ": " +
-                         std::to_string(value) + " is not allowed; it must be > 0 [MPa]");
+    p.solid_region.mu     = prm.get_double("mu");
+    p.solid_region.lambda = prm.get_double("lambda");
+    p.solid_region.law    = prm.get("Law") == "decoupled neo-Hookean" ?
+                              Parameters::SolidRegion::Law::decoupled_neo_hookean :
+                              Parameters::SolidRegion::Law::neo_hookean;
+    parameters_internal::Reader reader(prm);
+    p.solid_region.decoupled.parameters(reader);
+    p.solid_region.formulation = prm.get("Formulation") == "displacement" ?
+                                   Parameters::SolidRegion::Formulation::displacement :
+                                   Parameters::SolidRegion::Formulation::three_field;
     prm.leave_subsection();
     prm.enter_subsection("Permeability");
     p.material.permeability = parameters_internal::read_transport_law(

@@ -10,6 +10,7 @@
 
 #include "parameters_internal.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -19,11 +20,19 @@ namespace thrombosim::parameters_internal
 
   namespace
   {
-    /** The shortest text that reads back as @p v (0.91, not 0.91000000000000003). */
+    /**
+     * The shortest text that reads back as @p v (0.91, not 0.91000000000000003), whole
+     * numbers written out (1000, not 1e+03).
+     */
     std::string
     shortest(const double v)
     {
       char buffer[32];
+      if (v == std::floor(v) && std::abs(v) < 1e15)
+        {
+          std::snprintf(buffer, sizeof(buffer), "%.0f", v);
+          return buffer;
+        }
       for (int digits = 1; digits <= 17; ++digits)
         {
           std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);

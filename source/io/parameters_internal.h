@@ -25,11 +25,8 @@ namespace thrombosim::parameters_internal
 
   /** parameter_limits::max_coefficient (base/parameter_visitor.h). */
   const double max_coefficient = parameter_limits::max_coefficient;
-  /**
-   * The smallest shear modulus [MPa]: with mu -> 0 the deviatoric stiffness vanishes and the
-   * linear system is singular (1e-400 reads as 0).
-   */
-  const double min_shear_modulus = 1e-12;
+  /** parameter_limits::min_shear_modulus (base/parameter_visitor.h). */
+  const double min_shear_modulus = parameter_limits::min_shear_modulus;
 
   /** The largest boundary id: numbers::internal_face_boundary_id is reserved by deal.II. */
   const unsigned long max_boundary_id = dealii::numbers::internal_face_boundary_id - 1ul;

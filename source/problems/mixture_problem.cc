@@ -72,8 +72,8 @@ namespace thrombosim
           // auto takes the direct solver at every size instead of finding out.
           const auto  &w         = par.solid_region;
           const bool   decoupled = w.law == Parameters::SolidRegion::Law::decoupled_neo_hookean;
-          const double G         = decoupled ? w.shear_modulus : w.mu;
-          const double K         = decoupled ? w.bulk_modulus : w.lambda + 2. * w.mu / 3.;
+          const double G         = decoupled ? w.decoupled.G : w.mu;
+          const double K         = decoupled ? w.decoupled.K : w.lambda + 2. * w.mu / 3.;
           if (K >= max_amg_bulk_ratio * G)
             s.amg_unsuited =
               "the solid region is nearly incompressible (K/G = " + scientific(K / G) +

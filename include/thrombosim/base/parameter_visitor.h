@@ -24,6 +24,11 @@ namespace thrombosim
      * values (the tangent times a length scale squared) still fits a double.
      */
     constexpr double max_coefficient = 1e12;
+    /**
+     * The smallest shear modulus [MPa]: with mu -> 0 the deviatoric stiffness vanishes and the
+     * linear system is singular (1e-400 reads as 0).
+     */
+    constexpr double min_shear_modulus = 1e-12;
   } // namespace parameter_limits
 
   class ParameterVisitor

@@ -9,6 +9,8 @@
  * This header is deliberately light (no deal.II): the application and the tests include it.
  */
 
+#include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
+
 #include <array>
 #include <memory>
 #include <string>
@@ -94,10 +96,9 @@ namespace thrombosim
       {
         neo_hookean,
         decoupled_neo_hookean
-      } law                   = Law::neo_hookean;
-      double shear_modulus    = 0.1;   // G, MPa
-      double bulk_modulus     = 1000.; // K, MPa
-      double axial_prestretch = 1.;    // lambda^z
+      } law = Law::neo_hookean;
+      /** G, K, lambda^z of Law = decoupled neo-Hookean. */
+      materials::DecoupledNeoHookeanParameters decoupled;
       enum class Formulation
       {
         three_field,

@@ -48,6 +48,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
+#include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
 #include <thrombosim/materials/neo_hookean.h>
 
 #include <cmath>
@@ -61,17 +62,6 @@ namespace thrombosim::materials
     Number U   = Number(0.);
     Number dU  = Number(0.);
     Number d2U = Number(0.);
-  };
-
-  /** Parameters of the wall law (MODEL.md section 6). */
-  struct DecoupledNeoHookeanParameters
-  {
-    /** Shear modulus G (MPa). */
-    double G = 0.1;
-    /** Bulk modulus K (MPa). */
-    double K = 1000.;
-    /** Axial prestretch lambda_z of the reference configuration (-); 1 = none. */
-    double lambda_z = 1.;
   };
 
   /**
