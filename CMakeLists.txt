@@ -52,6 +52,7 @@ add_library(thrombosim_lib
   source/io/output_files.cc
   source/io/parameters.cc
   source/io/parameter_declarations.cc
+  source/io/parameter_declarations_run.cc
   source/io/parameter_parsing.cc
   source/io/parameter_reference.cc
   source/io/parameter_visitors.cc

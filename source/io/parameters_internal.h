@@ -72,6 +72,26 @@ namespace thrombosim::parameters_internal
           const dealii::Patterns::PatternBase &pattern,
           const std::string                   &help);
 
+  /** The sections that drive a run, one function each (parameter_declarations_run.cc). */
+  void
+  declare_point(dealii::ParameterHandler &prm);
+  void
+  declare_time(dealii::ParameterHandler &prm);
+  void
+  declare_stages(dealii::ParameterHandler &prm);
+  void
+  declare_newton(dealii::ParameterHandler &prm);
+  void
+  declare_linear_solver(dealii::ParameterHandler &prm);
+  void
+  declare_load_curves(dealii::ParameterHandler &prm);
+  void
+  declare_boundary_conditions(dealii::ParameterHandler &prm);
+  void
+  declare_output(dealii::ParameterHandler &prm);
+  void
+  declare_checkpoint(dealii::ParameterHandler &prm);
+
   /**
    * Declares what a component's parameters() visits, each default the member's value; a
    * parameter visited twice (two laws sharing p0) is declared once.
