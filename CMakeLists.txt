@@ -31,6 +31,7 @@ add_library(thrombosim_lib
   source/base/time_stepper.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
+  source/materials/reactive_fibre_parameters.cc
   source/materials/decoupled_neo_hookean.cc
   source/materials/transport_laws.cc
   source/materials/transport_laws/power_law.cc
@@ -52,6 +53,7 @@ add_library(thrombosim_lib
   source/io/output_files.cc
   source/io/parameters.cc
   source/io/parameter_declarations.cc
+  source/io/parameter_sections.cc
   source/io/parameter_declarations_run.cc
   source/io/parameter_parsing.cc
   source/io/parameter_reference.cc
@@ -166,6 +168,10 @@ add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs
 # parameter file can see.
 add_test(NAME parameter_table_by_value COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/compare_parameter_tables.py
   ${CMAKE_SOURCE_DIR}/tests/data/parameters_before_issue26.md $<TARGET_FILE:thrombosim>)
+# A parameter's default is written once, where its owner declares it (issue 26); the sections
+# not yet moved are listed in tests/scripts/default_literal_exceptions.txt, which only shrinks.
+add_test(NAME default_literals COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/check_default_literals.py
+  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thrombosim>)
 # scripts/setup in a copied checkout (a fake one: no packages, no build), and the examples'
 # READMEs and comments against scripts/run and their parameter files.
 add_test(NAME setup_moved_build COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/test_setup.sh)

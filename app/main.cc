@@ -7,7 +7,7 @@
  *   thrombosim point FILE.prm [-o DIR] [--set ...]
  *   thrombosim fit FILE.prm [-o DIR] [--set "Fit/Name=value" ...] [--synthesise [--noise X]
  *                  [--seed N]] | thrombosim fit --parameters [--markdown]
- *   thrombosim parameters [--markdown]
+ *   thrombosim parameters [--markdown | --owners]
  *   thrombosim --help | -h | --version
  * run, check and point also take --threads N: the threads of each MPI rank's assembly
  * (default: the node's cores shared among its ranks; DEAL_II_NUM_THREADS caps it).
@@ -43,7 +43,7 @@ namespace
                       "  thrombosim fit FILE.prm [-o DIR] [--set \"Fit/Name=value\" ...]\n"
                       "                 [--synthesise [--noise X] [--seed N]]\n"
                       "  thrombosim fit --parameters [--markdown]\n"
-                      "  thrombosim parameters [--markdown]\n"
+                      "  thrombosim parameters [--markdown | --owners]\n"
                       "  thrombosim --help | -h | --version\n"
                       "run, check and point also take --threads N (threads per MPI rank; default:\n"
                       "the node's cores shared among its ranks).\n";
@@ -207,15 +207,18 @@ namespace
       {
         try
           {
-            bool md = false;
+            bool md = false, owners = false;
             for (int i = 2; i < argc; ++i)
               if (std::strcmp(argv[i], "--markdown") == 0)
                 md = true;
+              else if (std::strcmp(argv[i], "--owners") == 0)
+                owners = true;
               else
                 throw thrombosim::InputError(std::string("parameters: unknown argument '") +
-                                             argv[i] + "' (allowed: --markdown)");
+                                             argv[i] + "' (allowed: --markdown, --owners)");
             if (root)
-              std::cout << thrombosim::parameter_reference(md);
+              std::cout << (owners ? thrombosim::parameter_owners() :
+                                     thrombosim::parameter_reference(md));
             return 0;
           }
         catch (const thrombosim::InputError &e)

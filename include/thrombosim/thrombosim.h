@@ -142,4 +142,13 @@ namespace thrombosim
   /** Every parameter with its default, pattern and help text. */
   std::string
   parameter_reference(const bool markdown);
+
+  /**
+   * One line per parameter, "Section/Name<tab>owner" if its owner's parameters() declares it
+   * (the default written once, as the member's initial value) or "<tab>literal" if it is
+   * declared with a literal default (thrombosim parameters --owners; the check of
+   * tests/scripts/check_default_literals.py).
+   */
+  std::string
+  parameter_owners();
 } // namespace thrombosim

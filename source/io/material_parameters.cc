@@ -14,29 +14,8 @@ namespace thrombosim
   materials::ReactiveFibreParameters
   reactive_fibre_parameters(const Parameters &p)
   {
-    materials::ReactiveFibreParameters r;
-    const auto                        &t = p.thrombus;
-    for (const bool fibrin : {true, false})
-      {
-        const Parameters::Fibre          &f = fibrin ? t.fibrin : t.collagen;
-        materials::FibreFamilyParameters &m = fibrin ? r.fibrin : r.collagen;
-        m.k1                                = f.k1;
-        m.k2                                = f.k2;
-        m.lambda_p                          = f.prestretch;
-        m.rho0                              = f.rho0;
-        m.tension_only                      = t.tension_only;
-        m.merge_tolerance                   = t.merge_tolerance;
-      }
-    r.fibrin_kinetics.k0      = t.fibrin.rate;
-    r.fibrin_kinetics.gamma   = t.fibrin.gamma;
-    r.collagen_kinetics.k0    = t.collagen.rate;
-    r.collagen_kinetics.gamma = t.collagen.gamma;
-    r.collagen_kinetics.M     = t.collagen.molar_mass;
-    r.rho_T_f                 = t.fibrin.true_density;
-    r.rho_T_c                 = t.collagen.true_density;
-    r.phi_s0                  = p.material.phi_s0;
-    r.rho_c_initial           = t.collagen_initial_density;
-    r.theta                   = t.trapezoidal_reactions ? 0.5 : 1.;
+    materials::ReactiveFibreParameters r = p.thrombus.matrix;
+    r.phi_s0                             = p.material.phi_s0;
     return r;
   }
 

@@ -28,14 +28,14 @@ namespace thrombosim
   using parameters_internal::parse_id;
   using parameters_internal::parse_id_list;
   using parameters_internal::permeability_quantity;
+  using parameters_internal::Reader;
 
   /** Problem. */
   static void
   parse_problem(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Problem");
-    p.axisymmetric = prm.get("Geometry") == "axisymmetric";
-    prm.leave_subsection();
+    Reader reader(prm);
+    p.problem_parameters(reader);
   }
 
 
@@ -107,11 +107,8 @@ namespace thrombosim
   static void
   parse_finite_element(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Finite element");
-    p.fe.degree_u = prm.get_integer("Displacement degree");
-    p.fe.degree_p = prm.get_integer("Pressure degree");
-    p.fe.degree_c = prm.get_integer("Concentration degree");
-    prm.leave_subsection();
+    Reader reader(prm);
+    p.fe.parameters(reader);
   }
 
 
@@ -119,24 +116,17 @@ namespace thrombosim
   static void
   parse_solutes(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Solutes");
-    p.solutes.gas_constant        = prm.get_double("Gas constant");
-    p.solutes.temperature         = prm.get_double("Temperature");
-    p.solutes.osmotic_coefficient = prm.get_double("Osmotic coefficient");
+    Reader reader(prm);
+    reader.enter("Solutes");
+    p.solutes.parameters(reader);
     for (const std::string &name : split(prm.get("Names"), ','))
       {
         Parameters::Solute sol;
         sol.name = name;
-        prm.enter_subsection(name);
-        sol.molar_mass  = prm.get_double("Molar mass");
-        sol.diffusivity = parameters_internal::read_transport_law(prm,
-                                                                  "Diffusivity law",
-                                                                  diffusivity_quantity(),
-                                                                  materials::diffusivity_laws());
-        sol.d_free      = prm.get_double("Free diffusivity");
+        sol.parameters(reader);
         if (sol.d_free == 0.)
           sol.d_free = sol.diffusivity->reference_value(p.material.phi_s0);
-        sol.initial = prm.get_double("Initial concentration");
+        prm.enter_subsection(name);
         for (const std::string &entry : split(prm.get("Initial concentration by region"), ';'))
           {
             const std::string where = "Solutes/" + name + "/Initial concentration by region";
@@ -148,7 +138,6 @@ namespace thrombosim
                                "' must read 'id value' with id 0..255 and value >= 0");
             sol.initial_by_region.emplace_back(parse_id(w[0], where + ": material id", 255), v[0]);
           }
-        sol.held_fixed = prm.get_bool("Held fixed");
         prm.leave_subsection();
         if (!(sol.d_free > 0.) && !sol.held_fixed)
           throw InputError("Solutes/" + name +
@@ -159,7 +148,7 @@ namespace thrombosim
           sol.d_free = 1.;
         p.solutes.list.push_back(sol);
       }
-    prm.leave_subsection();
+    reader.leave();
   }
 
 
@@ -167,29 +156,12 @@ namespace thrombosim
   static void
   parse_material(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Material");
-    p.material.phi_s0 = prm.get_double("Solid volume fraction");
-    prm.enter_subsection("Ground substance");
-    p.material.mu     = prm.get_double("mu");
-    p.material.lambda = prm.get_double("lambda");
-    prm.leave_subsection();
-    prm.enter_subsection("Solid region");
-    p.solid_region.mu     = prm.get_double("mu");
-    p.solid_region.lambda = prm.get_double("lambda");
-    p.solid_region.law    = prm.get("Law") == "decoupled neo-Hookean" ?
-                              Parameters::SolidRegion::Law::decoupled_neo_hookean :
-                              Parameters::SolidRegion::Law::neo_hookean;
-    parameters_internal::Reader reader(prm);
-    p.solid_region.decoupled.parameters(reader);
-    p.solid_region.formulation = prm.get("Formulation") == "displacement" ?
-                                   Parameters::SolidRegion::Formulation::displacement :
-                                   Parameters::SolidRegion::Formulation::three_field;
-    prm.leave_subsection();
-    prm.enter_subsection("Permeability");
-    p.material.permeability = parameters_internal::read_transport_law(
-      prm, "Law", permeability_quantity(), materials::permeability_laws());
-    prm.leave_subsection();
-    prm.leave_subsection();
+    Reader reader(prm);
+    reader.enter("Material");
+    p.material.parameters(reader);
+    p.solid_region.parameters(reader);
+    p.material.permeability_parameters(reader);
+    reader.leave();
   }
 
 
@@ -197,56 +169,22 @@ namespace thrombosim
   static void
   parse_thrombus(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Thrombus");
-    auto &t                    = p.thrombus;
-    t.fibres                   = prm.get_bool("Fibres");
-    t.tension_only             = prm.get_bool("Tension only");
-    t.merge_tolerance          = prm.get_double("Generation merge tolerance");
-    t.trapezoidal_reactions    = prm.get("Reaction integration") == "trapezoidal";
-    t.reactions_start          = prm.get_double("Reactions start");
-    t.plasmin_solute           = trim(prm.get("Plasmin solute"));
-    t.fibroblast_solute        = trim(prm.get("Fibroblast solute"));
-    t.plasmin_concentration    = prm.get_double("Plasmin concentration");
-    t.fibroblast_concentration = prm.get_double("Fibroblast concentration");
-    t.active_stress            = prm.get_double("Active stress");
-    t.active_stress_curve      = trim(prm.get("Active stress curve"));
+    auto  &t = p.thrombus;
+    Reader reader(prm);
+    t.parameters(reader);
     for (const bool fibrin : {true, false})
       {
-        const std::string name = fibrin ? "Fibrin" : "Collagen";
-        prm.enter_subsection(name);
-        Parameters::Fibre &f = fibrin ? t.fibrin : t.collagen;
-        f.k1                 = prm.get_double("k1");
-        f.k2                 = prm.get_double("k2");
-        f.prestretch         = prm.get_double("Prestretch");
-        f.rho0               = prm.get_double("Reference density");
-        f.rate               = prm.get_double("Rate constant");
-        f.gamma              = prm.get_integer("Gamma");
-        f.molar_mass         = prm.get_double("Molar mass");
-        const std::string rt = trim(prm.get("True density"));
-        if (rt == "inf" || rt == "infinity")
-          f.true_density = std::numeric_limits<double>::infinity();
-        else
-          {
-            const std::vector<double> v = parse_numbers(rt, "Thrombus/" + name + "/True density");
-            if (v.size() != 1 || !(v[0] > 0.))
-              throw InputError("Thrombus/" + name + "/True density: '" + rt +
-                               "' must be a positive number or inf");
-            f.true_density = v[0];
-          }
-        if (!(f.rho0 > 0.) || !(f.molar_mass > 0.))
-          throw InputError("Thrombus/" + name +
+        const materials::FibreFamilyParameters &f = fibrin ? t.matrix.fibrin : t.matrix.collagen;
+        const double M = fibrin ? t.matrix.fibrin_kinetics.M : t.matrix.collagen_kinetics.M;
+        if (!(f.rho0 > 0.) || !(M > 0.))
+          throw InputError(std::string("Thrombus/") + (fibrin ? "Fibrin" : "Collagen") +
                            ": Reference density and Molar mass must be positive");
-        if (!fibrin)
-          {
-            t.collagen_initial_density = prm.get_double("Initial density");
-            if (t.collagen_initial_density > f.rho0)
-              throw InputError(
-                "Thrombus/Collagen/Initial density: " + std::to_string(t.collagen_initial_density) +
-                " is above the Reference density " + std::to_string(f.rho0) +
-                " (the saturation density); allowed: 0 to Reference density");
-          }
-        prm.leave_subsection();
       }
+    if (t.matrix.rho_c_initial > t.matrix.collagen.rho0)
+      throw InputError(
+        "Thrombus/Collagen/Initial density: " + std::to_string(t.matrix.rho_c_initial) +
+        " is above the Reference density " + std::to_string(t.matrix.collagen.rho0) +
+        " (the saturation density); allowed: 0 to Reference density");
     for (const auto &[solute, what] : {std::make_pair(t.plasmin_solute, "Plasmin solute"),
                                        std::make_pair(t.fibroblast_solute, "Fibroblast solute")})
       if (!solute.empty())
@@ -258,7 +196,6 @@ namespace thrombosim
             throw InputError(std::string("Thrombus/") + what + ": '" + solute +
                              "' is not in Solutes/Names");
         }
-    prm.leave_subsection();
   }
 
 
@@ -329,13 +266,8 @@ namespace thrombosim
   static void
   parse_newton(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Newton");
-    p.newton.max_iterations     = prm.get_integer("Max iterations");
-    p.newton.residual_tolerance = prm.get_double("Residual tolerance");
-    p.newton.update_tolerance   = prm.get_double("Update tolerance");
-    p.newton.absolute_residual  = prm.get_double("Absolute residual");
-    p.newton.line_search        = prm.get_bool("Line search");
-    prm.leave_subsection();
+    Reader reader(prm);
+    p.newton.parameters(reader);
   }
 
 
@@ -343,15 +275,8 @@ namespace thrombosim
   static void
   parse_linear_solver(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Linear solver");
-    p.solver.type                   = prm.get("Type");
-    p.solver.tolerance              = prm.get_double("Tolerance");
-    p.solver.max_iterations         = prm.get_integer("Max iterations");
-    p.solver.amg_above              = prm.get_integer("Amg above");
-    p.solver.amg_above_axisymmetric = prm.get_integer("Amg above axisymmetric");
-    p.solver.amg_reuse              = prm.get_bool("Amg reuse");
-    p.solver.amg_p_multigrid        = prm.get("Amg displacements") == "p-multigrid";
-    prm.leave_subsection();
+    Reader reader(prm);
+    p.solver.parameters(reader);
   }
 
 
@@ -395,10 +320,9 @@ namespace thrombosim
   static void
   parse_output(ParameterHandler &prm, Parameters &p)
   {
+    Reader reader(prm);
+    p.output.parameters(reader);
     prm.enter_subsection("Output");
-    p.output.directory = prm.get("Directory");
-    p.output.vtu       = prm.get_bool("VTU");
-    p.output.vtu_every = prm.get_integer("VTU every");
     for (const std::string &entry : split(prm.get("Probes"), ';'))
       {
         const auto colon = entry.find(':');
@@ -427,7 +351,6 @@ namespace thrombosim
     p.output.boundary_reports = parse_id_list(prm.get("Boundary reports"),
                                               "Output/Boundary reports: boundary id",
                                               max_boundary_id);
-    p.output.progress         = prm.get_bool("Progress");
     prm.leave_subsection();
   }
 
@@ -436,12 +359,8 @@ namespace thrombosim
   static void
   parse_checkpoint(ParameterHandler &prm, Parameters &p)
   {
-    prm.enter_subsection("Checkpoint");
-    p.checkpoint.every_steps   = prm.get_integer("Every steps");
-    p.checkpoint.every_seconds = prm.get_double("Every seconds");
-    p.checkpoint.must_points   = prm.get_bool("At must points");
-    p.checkpoint.keep          = prm.get_integer("Keep");
-    prm.leave_subsection();
+    Reader reader(prm);
+    p.checkpoint.parameters(reader);
   }
 
 

@@ -11,6 +11,15 @@
 namespace thrombosim
 {
   std::string
+  parameter_owners()
+  {
+    std::ostringstream s;
+    for (const ParameterDescription &d : parameter_descriptions())
+      s << d.section << "/" << d.name << "\t" << (d.by_owner ? "owner" : "literal") << "\n";
+    return s.str();
+  }
+
+  std::string
   parameter_reference(const bool markdown)
   {
     std::ostringstream s;

@@ -7,12 +7,14 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/text.h>
 
 #include "parameters_internal.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace thrombosim::parameters_internal
 {
@@ -39,7 +41,18 @@ namespace thrombosim::parameters_internal
           if (std::strtod(buffer, nullptr) == v)
             break;
         }
-      return buffer;
+      // The exponent without its padding: 1e-8, not 1e-08.
+      std::string text = buffer;
+      const auto  e    = text.find('e');
+      if (e != std::string::npos)
+        {
+          const std::size_t sign  = e + 1;
+          std::size_t       first = sign + 1;
+          while (first + 1 < text.size() && text[first] == '0')
+            ++first;
+          text = text.substr(0, sign) + (text[sign] == '-' ? "-" : "") + text.substr(first);
+        }
+      return text;
     }
 
     std::string
@@ -71,20 +84,73 @@ namespace thrombosim::parameters_internal
                  const double       max,
                  const std::string &help)
   {
-    if (declared.insert(current_section() + name).second)
-      declare(prm, name, shortest(value), dealii::Patterns::Double(min, max), help);
+    if (first_visit(name))
+      declare(prm, name, shortest(value), dealii::Patterns::Double(min, max), help, true);
+  }
+
+  void
+  Declarer::positive_or_infinity(const std::string &name, double &value, const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, shortest(value), dealii::Patterns::Anything(), help, true);
+  }
+
+  void
+  Declarer::integer(const std::string &name,
+                    unsigned int      &value,
+                    const unsigned int min,
+                    const unsigned int max,
+                    const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, std::to_string(value), dealii::Patterns::Integer(min, max), help, true);
+  }
+
+  void
+  Declarer::boolean(const std::string &name, bool &value, const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, value ? "true" : "false", dealii::Patterns::Bool(), help, true);
+  }
+
+  void
+  Declarer::text(const std::string &name, std::string &value, const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, value, dealii::Patterns::Anything(), help, true);
+  }
+
+  void
+  Declarer::selection(const std::string              &name,
+                      std::string                    &value,
+                      const std::vector<std::string> &options,
+                      const std::string              &help)
+  {
+    std::string names;
+    for (const std::string &option : options)
+      names += (names.empty() ? "" : "|") + option;
+    if (first_visit(name))
+      declare(prm, name, value, dealii::Patterns::Selection(names), help, true);
+  }
+
+  bool
+  Declarer::first_visit(const std::string &name)
+  {
+    return declared.insert(current_section() + name).second;
   }
 
   void
   Reader::enter(const std::string &name)
   {
     prm.enter_subsection(name);
+    path.push_back(name);
   }
 
   void
   Reader::leave()
   {
     prm.leave_subsection();
+    path.pop_back();
   }
 
   void
@@ -98,44 +164,83 @@ namespace thrombosim::parameters_internal
   }
 
   void
-  declare_transport_law(ParameterHandler                               &prm,
-                        const std::string                              &name,
-                        const materials::TransportQuantity             &quantity,
-                        const std::vector<materials::TransportLawType> &laws,
-                        const std::string                              &help)
+  Reader::positive_or_infinity(const std::string &name, double &value, const std::string &)
   {
-    std::string names, formulas;
+    const std::string text = trim(prm.get(name));
+    if (text == "inf" || text == "infinity")
+      {
+        value = std::numeric_limits<double>::infinity();
+        return;
+      }
+    std::string where;
+    for (const std::string &s : path)
+      where += s + "/";
+    char        *end = nullptr;
+    const double v   = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(v > 0.) || !std::isfinite(v))
+      throw InputError(where + name + ": '" + text + "' must be a positive number or inf");
+    value = v;
+  }
+
+  void
+  Reader::integer(const std::string &name,
+                  unsigned int      &value,
+                  const unsigned int,
+                  const unsigned int,
+                  const std::string &)
+  {
+    value = prm.get_integer(name);
+  }
+
+  void
+  Reader::boolean(const std::string &name, bool &value, const std::string &)
+  {
+    value = prm.get_bool(name);
+  }
+
+  void
+  Reader::text(const std::string &name, std::string &value, const std::string &)
+  {
+    value = trim(prm.get(name));
+  }
+
+  void
+  Reader::selection(const std::string &name,
+                    std::string       &value,
+                    const std::vector<std::string> &,
+                    const std::string &)
+  {
+    value = prm.get(name);
+  }
+
+  void
+  transport_law(ParameterVisitor                               &v,
+                const std::string                              &name,
+                const materials::TransportQuantity             &quantity,
+                const std::vector<materials::TransportLawType> &laws,
+                const std::string                              &help,
+                std::shared_ptr<const materials::TransportLaw> &law)
+  {
+    std::vector<std::string> names;
+    std::string              formulas;
     for (const auto &type : laws)
       {
-        names += (names.empty() ? "" : "|") + type.name;
+        names.push_back(type.name);
         formulas +=
           (formulas.empty() ? " " : "; ") + type.name + ": " + type.create(quantity)->formula();
       }
-    declare(
-      prm, name, laws.front().name, dealii::Patterns::Selection(names), help + formulas + ".");
-    Declarer declarer(prm);
+    // The registry's first law is the default.
+    std::string selected = laws.front().name;
+    v.selection(name, selected, names, help + formulas + ".");
     for (const auto &type : laws)
-      type.create(quantity)->parameters(declarer);
+      {
+        std::unique_ptr<materials::TransportLaw> candidate = type.create(quantity);
+        candidate->parameters(v);
+        if (type.name == selected)
+          law = std::move(candidate);
+      }
   }
 
-  std::shared_ptr<const materials::TransportLaw>
-  read_transport_law(ParameterHandler                               &prm,
-                     const std::string                              &name,
-                     const materials::TransportQuantity             &quantity,
-                     const std::vector<materials::TransportLawType> &laws)
-  {
-    const std::string selected = prm.get(name);
-    for (const auto &type : laws)
-      if (type.name == selected)
-        {
-          std::unique_ptr<materials::TransportLaw> law = type.create(quantity);
-          Reader                                   reader(prm);
-          law->parameters(reader);
-          return law;
-        }
-    // The Selection pattern lets only the laws' names through.
-    throw InputError(name + ": '" + selected + "' is not a law");
-  }
 
   materials::TransportQuantity
   permeability_quantity()

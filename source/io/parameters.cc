@@ -125,7 +125,8 @@ namespace thrombosim
             const std::string                   &name,
             const std::string                   &default_value,
             const dealii::Patterns::PatternBase &pattern,
-            const std::string                   &help)
+            const std::string                   &help,
+            const bool                           by_owner)
     {
       prm.declare_entry(name, default_value, pattern, help);
       std::string section;
@@ -135,7 +136,8 @@ namespace thrombosim
                            name,
                            default_value,
                            pattern.description(dealii::Patterns::PatternBase::OutputStyle::Text),
-                           help});
+                           help,
+                           by_owner});
     }
   } // namespace parameters_internal
 

@@ -64,13 +64,17 @@ namespace thrombosim::parameters_internal
   void
   leave(dealii::ParameterHandler &prm);
 
-  /** prm.declare_entry(), and the entry's description appended to catalog(). */
+  /**
+   * prm.declare_entry(), and the entry's description appended to catalog(); @p by_owner: from
+   * a Declarer (ParameterDescription::by_owner).
+   */
   void
   declare(dealii::ParameterHandler            &prm,
           const std::string                   &name,
           const std::string                   &default_value,
           const dealii::Patterns::PatternBase &pattern,
-          const std::string                   &help);
+          const std::string                   &help,
+          const bool                           by_owner = false);
 
   /** The sections that drive a run, one function each (parameter_declarations_run.cc). */
   void
@@ -112,8 +116,29 @@ namespace thrombosim::parameters_internal
          const double       min,
          const double       max,
          const std::string &help) override;
+    void
+    positive_or_infinity(const std::string &name, double &value, const std::string &help) override;
+    void
+    integer(const std::string &name,
+            unsigned int      &value,
+            const unsigned int min,
+            const unsigned int max,
+            const std::string &help) override;
+    void
+    boolean(const std::string &name, bool &value, const std::string &help) override;
+    void
+    text(const std::string &name, std::string &value, const std::string &help) override;
+    void
+    selection(const std::string              &name,
+              std::string                    &value,
+              const std::vector<std::string> &options,
+              const std::string              &help) override;
 
   private:
+    /** True the first time @p name is visited in the current subsection. */
+    bool
+    first_visit(const std::string &name);
+
     dealii::ParameterHandler &prm;
     std::set<std::string>     declared;
   };
@@ -132,28 +157,41 @@ namespace thrombosim::parameters_internal
     void
     real(const std::string &name, double &value, const double, const double, const std::string &)
       override;
+    void
+    positive_or_infinity(const std::string &name, double &value, const std::string &) override;
+    void
+    integer(const std::string &name,
+            unsigned int      &value,
+            const unsigned int,
+            const unsigned int,
+            const std::string &) override;
+    void
+    boolean(const std::string &name, bool &value, const std::string &) override;
+    void
+    text(const std::string &name, std::string &value, const std::string &) override;
+    void
+    selection(const std::string &name,
+              std::string       &value,
+              const std::vector<std::string> &,
+              const std::string &) override;
 
   private:
     dealii::ParameterHandler &prm;
+    std::vector<std::string>  path;
   };
 
   /**
-   * Declares the selection @p name of one of @p laws (the first the default; @p help, then
-   * each law's formula) and every law's parameters, in the current subsection.
+   * Visits the selection @p name of one of @p laws (the registry's first the default; @p help,
+   * then each law's formula) and every law's parameters, in the current subsection; @p law is
+   * the selected one with its parameters.
    */
   void
-  declare_transport_law(dealii::ParameterHandler                       &prm,
-                        const std::string                              &name,
-                        const materials::TransportQuantity             &quantity,
-                        const std::vector<materials::TransportLawType> &laws,
-                        const std::string                              &help);
-
-  /** The law selected by @p name with its parameters, from the current subsection. */
-  std::shared_ptr<const materials::TransportLaw>
-  read_transport_law(dealii::ParameterHandler                       &prm,
-                     const std::string                              &name,
-                     const materials::TransportQuantity             &quantity,
-                     const std::vector<materials::TransportLawType> &laws);
+  transport_law(ParameterVisitor                               &v,
+                const std::string                              &name,
+                const materials::TransportQuantity             &quantity,
+                const std::vector<materials::TransportLawType> &laws,
+                const std::string                              &help,
+                std::shared_ptr<const materials::TransportLaw> &law);
 
   /** The permeability (Material/Permeability) and a solute's diffusivity (Solutes/<name>). */
   materials::TransportQuantity

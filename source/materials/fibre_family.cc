@@ -11,10 +11,7 @@ namespace thrombosim::materials
   FibreFamilyParameters::fibrin()
   {
     FibreFamilyParameters p;
-    p.k1       = 0.01;
-    p.k2       = 0.;
-    p.lambda_p = 1.00;
-    p.rho0     = 2.0;
+    p.k1 = 0.01;
     return p;
   }
 
@@ -27,7 +24,6 @@ namespace thrombosim::materials
     p.k1       = 1.031;
     p.k2       = 6.559;
     p.lambda_p = 1.04;
-    p.rho0     = 2.0;
     return p;
   }
 

@@ -145,6 +145,26 @@ TEST(BadInput, TransportLawParameters)
                          {"Law", "Carman-Kozeny", "J^-2 b", "isochoric", "Holmes-Mow"});
 }
 
+// Requirement: a true density is a positive number or inf (the visitor's
+// positive_or_infinity, base/parameter_visitor.h); anything else is refused by name.
+TEST(BadInput, TrueDensity)
+{
+  const fs::path d = scratch("true-density");
+  write(d / "ok.prm", small_case);
+  for (const std::string bad : {"0", "-3", "abc", "1350x", "nan"})
+    expect_one_clear_error(run_cli("check " + (d / "ok.prm").string() +
+                                     " --set \"Thrombus/Collagen/True density=" + bad + "\"",
+                                   d),
+                           {"Thrombus/Collagen/True density", bad, "positive number or inf"});
+  for (const std::string good : {"inf", "1.35e3", "infinity"})
+    EXPECT_EQ(run_cli("check " + (d / "ok.prm").string() +
+                        " --set \"Thrombus/Fibrin/True density=" + good + "\"",
+                      d)
+                .status,
+              0)
+      << good;
+}
+
 // Requirement: a missing parameter file and a missing mesh file are reported by name.
 TEST(BadInput, MissingFiles)
 {

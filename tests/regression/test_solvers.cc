@@ -326,7 +326,9 @@ TEST(LinearSolvers, AutomaticChoiceBySize)
 {
   using thrombosim::LinearSolver;
   using Method = LinearSolver::Settings::Method;
-  LinearSolver::Settings s; // automatic, thresholds 2000 and 40000
+  LinearSolver::Settings s; // automatic, KLU below 2000 unknowns
+  EXPECT_EQ(LinearSolver::resolve(s, 4000000, 1, true), Method::mumps); // no amg threshold set
+  s.amg_threshold = 40000; // as Linear solver/Amg above sets it
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 1, true), Method::klu);
   EXPECT_EQ(LinearSolver::resolve(s, 1999, 2, true), Method::mumps);
   EXPECT_EQ(LinearSolver::resolve(s, 2001, 1, true), Method::mumps);

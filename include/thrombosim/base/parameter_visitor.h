@@ -12,6 +12,8 @@
  */
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace thrombosim
 {
@@ -53,5 +55,60 @@ namespace thrombosim
          const double       min,
          const double       max,
          const std::string &help) = 0;
+
+    /** A real parameter > 0 that may be infinite (written inf or infinity). */
+    virtual void
+    positive_or_infinity(const std::string &name, double &value, const std::string &help) = 0;
+
+    /** An integer parameter in [@p min, @p max]. */
+    virtual void
+    integer(const std::string &name,
+            unsigned int      &value,
+            const unsigned int min,
+            const unsigned int max,
+            const std::string &help) = 0;
+
+    /** A true/false parameter. */
+    virtual void
+    boolean(const std::string &name, bool &value, const std::string &help) = 0;
+
+    /**
+     * A free text parameter (a name, a list the component parses itself), read with its
+     * surrounding blanks trimmed.
+     */
+    virtual void
+    text(const std::string &name, std::string &value, const std::string &help) = 0;
+
+    /** One of @p options; @p value is one of them. */
+    virtual void
+    selection(const std::string              &name,
+              std::string                    &value,
+              const std::vector<std::string> &options,
+              const std::string              &help) = 0;
+
+    /**
+     * One of the named values @p options of an enumeration (or any type with ==): the
+     * selection of their names, the default the name of @p value's initial value.
+     */
+    template <typename T>
+    void
+    choice(const std::string                            &name,
+           T                                            &value,
+           const std::vector<std::pair<std::string, T>> &options,
+           const std::string                            &help)
+    {
+      std::vector<std::string> names;
+      std::string              selected;
+      for (const auto &[option, v] : options)
+        {
+          names.push_back(option);
+          if (v == value && selected.empty())
+            selected = option;
+        }
+      selection(name, selected, names, help);
+      for (const auto &[option, v] : options)
+        if (option == selected)
+          value = v;
+    }
   };
 } // namespace thrombosim

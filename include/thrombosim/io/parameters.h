@@ -10,6 +10,7 @@
  */
 
 #include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
+#include <thrombosim/materials/reactive_fibre_parameters.h>
 
 #include <array>
 #include <memory>
@@ -19,6 +20,11 @@
 namespace dealii
 {
   class ParameterHandler;
+}
+
+namespace thrombosim
+{
+  class ParameterVisitor;
 }
 
 namespace thrombosim::materials
@@ -47,6 +53,9 @@ namespace thrombosim
   {
     // Problem
     bool axisymmetric = false;
+    /** Declares (or reads) the section Problem. */
+    void
+    problem_parameters(ParameterVisitor &v);
 
     struct Mesh
     {
@@ -104,6 +113,10 @@ namespace thrombosim
         three_field,
         displacement
       } formulation = Formulation::three_field;
+
+      /** Subsection Solid region of the current section (Material). */
+      void
+      parameters(ParameterVisitor &v);
     } solid_region;
 
     struct FiniteElement
@@ -111,6 +124,10 @@ namespace thrombosim
       unsigned int degree_u = 2;
       unsigned int degree_p = 1;
       unsigned int degree_c = 1;
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } fe;
 
     /** One solute (MODEL.md sections 1, 2, 5). */
@@ -124,6 +141,10 @@ namespace thrombosim
       double initial = 0.; // nmol/mm^3
       std::vector<std::pair<unsigned int, double>> initial_by_region; // (material id, c)
       bool held_fixed = false; // c = initial everywhere, always
+
+      /** Declares (or reads) subsection <name> of Solutes (the current section). */
+      void
+      parameters(ParameterVisitor &v);
     };
 
     struct Solutes
@@ -132,54 +153,50 @@ namespace thrombosim
       double              gas_constant        = 8.314e-6; // N mm/(nmol K)
       double              temperature         = 310.;     // K
       double              osmotic_coefficient = 1.;
+
+      /** Names, Gas constant, Temperature, Osmotic coefficient, in the current section. */
+      void
+      parameters(ParameterVisitor &v);
     } solutes;
 
     struct Material
     {
       double mu     = 0.0038;
       double lambda = 0.058;
-      double phi_s0 = 0.2;
+      /** Solid volume fraction; its default is the fibre matrix's (Table 1: 0.2). */
+      double phi_s0 = materials::ReactiveFibreParameters().phi_s0;
       /** k(J, b, phi_s) (Permeability/Law, p0, p1 ...), mm^4/(N s). */
       std::shared_ptr<const materials::TransportLaw> permeability;
-    } material;
 
-    /** One fibre family of the thrombus (MODEL.md sections 3, 4, 6). */
-    struct Fibre
-    {
-      double       k1           = 0.;
-      double       k2           = 0.;
-      double       prestretch   = 1.;
-      double       rho0         = 2.;   // ug/mm^3, not in the paper
-      double       rate         = 0.;   // k0, 1/s per nmol/mm^3
-      unsigned int gamma        = 1;    // mechanosensitivity exponent
-      double       molar_mass   = 0.;   // kDa = ug/nmol
-      double       true_density = 1350; // ug/mm^3, not in the paper; infinity: no volume effect
-    };
+      /** Solid volume fraction and Ground substance, in the current section (Material). */
+      void
+      parameters(ParameterVisitor &v);
+      /** Subsection Permeability: the law and its parameters. */
+      void
+      permeability_parameters(ParameterVisitor &v);
+    } material;
 
     /**
      * The thrombus material of the mixture cells: fibrin and collagen on the microsphere with
-     * their kinetics, and the active platelet stress (MODEL.md sections 3, 4).
+     * their kinetics (materials/reactive_fibre_parameters.h), and the active platelet stress
+     * (MODEL.md sections 3, 4). parameters() declares (or reads) the section Thrombus with its
+     * subsections Fibrin and Collagen, each default the member's initial value.
      */
     struct Thrombus
     {
-      bool        fibres                = false;
-      bool        tension_only          = true;
-      double      merge_tolerance       = 1e-3;
-      bool        trapezoidal_reactions = false; // Reaction integration
-      double      reactions_start       = 0.;    // s; reactions off before
-      std::string plasmin_solute;                // a name of Solutes/Names, or empty
-      std::string fibroblast_solute;
+      bool fibres = false;
+      /** The fibres' laws and kinetics; its phi_s0 is set from Material/Solid volume fraction. */
+      materials::ReactiveFibreParameters matrix;
+      double                             reactions_start = 0.; // s; reactions off before
+      std::string                        plasmin_solute;       // a name of Solutes/Names, or empty
+      std::string                        fibroblast_solute;
       double      plasmin_concentration    = 0.; // used without a plasmin solute
       double      fibroblast_concentration = 0.;
       double      active_stress            = 0.; // T^a, MPa
       std::string active_stress_curve;
-      /**
-       * Collagen present at t = 0 [ug/mm^3]: one isotropic generation in its natural state
-       * in the reference configuration (the tested samples of the fit, problems/fit.h).
-       */
-      double collagen_initial_density = 0.;
-      Fibre  fibrin{0.01, 0., 1.00, 2., 2.0e-4, 1, 340., 1350.};
-      Fibre  collagen{1.031, 6.559, 1.04, 2., 5.0, 1, 285., 1350.};
+
+      void
+      parameters(ParameterVisitor &v);
     } thrombus;
 
     /**
@@ -249,6 +266,10 @@ namespace thrombosim
       double       update_tolerance   = 1e-8;
       double       absolute_residual  = 1e-13;
       bool         line_search        = true;
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } newton;
 
     struct LinearSolver
@@ -260,6 +281,10 @@ namespace thrombosim
       unsigned int amg_above_axisymmetric = 1000000; // the same in axisymmetry
       bool         amg_reuse              = true;
       bool         amg_p_multigrid        = true; // Amg displacements = p-multigrid (else amg)
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } solver;
 
     std::string load_curves;
@@ -282,6 +307,10 @@ namespace thrombosim
       std::vector<ProbePoint>   probes;
       std::vector<unsigned int> boundary_reports;
       bool                      progress = true;
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } output;
 
     /** Checkpoints of the run's state for a restart (io/checkpoint.h, doc/running.md). */
@@ -291,6 +320,10 @@ namespace thrombosim
       double       every_seconds = 900.; // wall time; 0: not by wall time
       bool         must_points   = true;
       unsigned int keep          = 2;
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } checkpoint;
 
     unsigned int
@@ -304,6 +337,11 @@ namespace thrombosim
   struct ParameterDescription
   {
     std::string section, name, default_value, allowed, help;
+    /**
+     * Declared by its owner's parameters() (base/parameter_visitor.h), the default the
+     * member's initial value; false: declared with a literal default (a second one).
+     */
+    bool by_owner = false;
   };
 
   /** Every parameter, in declaration order. */

@@ -41,6 +41,7 @@
 
 #include <thrombosim/materials/microsphere.h>
 #include <thrombosim/materials/neo_hookean.h>
+#include <thrombosim/materials/reactive_fibre_parameters.h>
 
 #include <array>
 #include <cmath>
@@ -152,30 +153,6 @@ namespace thrombosim::materials
   };
 
   /** Parameters of a fibre family (MODEL.md section 3, Table 1). */
-  struct FibreFamilyParameters
-  {
-    /** k1 (MPa). */
-    double k1 = 1.031;
-    /** k2 (-); 0 gives the exact quadratic limit. */
-    double k2 = 6.559;
-    /** Deposition prestretch lambda_p (-). */
-    double lambda_p = 1.04;
-    /** Reference density rho_0 normalising the energy (ug/mm^3). */
-    double rho0 = 2.0;
-    /** Fibres carry tension only: Wbar = 0 for x <= 1. */
-    bool tension_only = true;
-    /** Relative IV_g tolerance delta of the history compression; 0 keeps every generation. */
-    double merge_tolerance = 1e-3;
-
-    /** Table 1 fibrin: k1 = 0.01 MPa, k2 = 0, lambda_p = 1, rho_0 = 2 ug/mm^3. */
-    static FibreFamilyParameters
-    fibrin();
-
-    /** Table 1 collagen: k1 = 1.031 MPa, k2 = 6.559, lambda_p = 1.04, rho_0 = 2 ug/mm^3. */
-    static FibreFamilyParameters
-    collagen();
-  };
-
   /** Sizes of a stored history, for the memory-per-point report. */
   struct HistoryMemory
   {

@@ -35,26 +35,6 @@
 
 namespace thrombosim::materials
 {
-  /** Fibrin degradation (MODEL.md section 4, Table 1). */
-  struct FibrinKinetics
-  {
-    /** k0^f (1/s per nmol/mm^3). */
-    double k0 = 2.0e-4;
-    /** Mechanosensitivity exponent gamma^f >= 0. */
-    unsigned int gamma = 1;
-  };
-
-  /** Collagen deposition (MODEL.md section 4, Table 1). */
-  struct CollagenKinetics
-  {
-    /** k0^c (1/s per nmol/mm^3). */
-    double k0 = 5.0;
-    /** Mechanosensitivity exponent gamma^c >= 0. */
-    unsigned int gamma = 1;
-    /** Molar mass M^c (kDa = ug/nmol). */
-    double M = 285.;
-  };
-
   /** tau^f = 1 / (k0^f c^pl), the paper's normalised time of degradation (s). */
   inline double
   fibrin_time_scale(const FibrinKinetics &k, const double c_pl)

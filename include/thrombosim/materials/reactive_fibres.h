@@ -50,30 +50,6 @@
 
 namespace thrombosim::materials
 {
-  /** Parameters of the reactive fibre matrix of the thrombus (MODEL.md sections 3, 4, 6). */
-  struct ReactiveFibreParameters
-  {
-    FibreFamilyParameters fibrin   = FibreFamilyParameters::fibrin();
-    FibreFamilyParameters collagen = FibreFamilyParameters::collagen();
-    FibrinKinetics        fibrin_kinetics;
-    CollagenKinetics      collagen_kinetics;
-    /** True densities rho_T^f, rho_T^c (ug/mm^3); infinity switches the volume effect off. */
-    double rho_T_f = 1350.;
-    double rho_T_c = 1350.;
-    /** Initial referential solid volume fraction phi_r0^s (-). */
-    double phi_s0 = 0.2;
-    /**
-     * Collagen present at t = 0 (ug/mm^3): one isotropic generation with IV_g = lambda_p^2,
-     * i.e. in its natural state (IVbar = 1) in the reference configuration. 0: none.
-     */
-    double rho_c_initial = 0.;
-    /**
-     * Weight of the end-of-step rate coefficients in a step (rate_laws.h): 1 = all at the
-     * end (MODEL.md section 4, first order when they vary), 1/2 = the trapezoidal rule.
-     */
-    double theta = 1.;
-  };
-
   /** The committed state at t_n of one quadrature point: both histories and phi_r^s. */
   struct ReactiveFibreHistory
   {

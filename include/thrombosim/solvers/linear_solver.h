@@ -13,6 +13,7 @@
 
 #include <thrombosim/solvers/block_preconditioner.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -47,12 +48,11 @@ namespace thrombosim
       /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
       unsigned int direct_threshold = 2000;
       /**
-       * Where automatic turns from MUMPS to amg (farm-bench, 3D consolidation, Q2/Q1, one rank,
-       * OpenBLAS, the p-multigrid: amg/MUMPS time 1.09, 0.88, 0.82 at 25k, 42k, 69k unknowns,
-       * amg's memory 0.67x, 0.55x, 0.48x MUMPS's): amg above 40k. The caller sets it per
-       * geometry (Linear solver/Amg above, Amg above axisymmetric).
+       * Where automatic turns from MUMPS to amg: the caller sets it per geometry from Linear
+       * solver/Amg above or Amg above axisymmetric, whose defaults the measurements of
+       * doc/performance.md chose; unset, automatic never picks amg.
        */
-      unsigned int amg_threshold = 40000;
+      unsigned int amg_threshold = std::numeric_limits<unsigned int>::max();
       /**
        * amg: keep the AMG hierarchies from one solve to the next (Newton iterations, steps)
        * while they work: rebuilt when a solve needs more than 1.5 times (+ 2) the iterations
