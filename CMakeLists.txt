@@ -29,6 +29,15 @@ add_library(thrombosim_lib
   source/base/interruption.cc
   source/base/text.cc
   source/base/time_stepper.cc
+  source/mesh/mesh_types.cc
+  source/mesh/types/box.cc
+  source/mesh/types/radial.cc
+  source/mesh/types/annulus.cc
+  source/mesh/types/quarter_annulus.cc
+  source/mesh/types/quarter_cylinder.cc
+  source/mesh/types/gmsh.cc
+  source/mesh/types/vessel.cc
+  source/mesh/vessel_mesh.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
   source/materials/decoupled_neo_hookean.cc
@@ -49,6 +58,7 @@ add_library(thrombosim_lib
   source/io/collective.cc
   source/io/fit_parameters.cc
   source/io/material_parameters.cc
+  source/io/mesh_type_parameters.cc
   source/io/output_files.cc
   source/io/parameters.cc
   source/io/parameter_declarations.cc
@@ -75,7 +85,6 @@ add_library(thrombosim_lib
   source/problems/material_point_output.cc
   source/problems/fit.cc
   source/problems/fit_output.cc
-  source/problems/vessel_mesh.cc
 )
 target_include_directories(thrombosim_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(thrombosim_lib)

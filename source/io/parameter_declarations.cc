@@ -27,6 +27,8 @@ namespace thrombosim
   using parameters_internal::declare_checkpoint;
   using parameters_internal::declare_linear_solver;
   using parameters_internal::declare_load_curves;
+  using parameters_internal::declare_mesh_type;
+  using parameters_internal::declare_mesh_type_parameters;
   using parameters_internal::declare_newton;
   using parameters_internal::declare_output;
   using parameters_internal::declare_point;
@@ -56,38 +58,12 @@ namespace thrombosim
   }
 
 
-  /** Mesh, with its subsection Vessel. */
+  /** Mesh: Type, what every type shares, and each type's own parameters. */
   static void
   declare_mesh(ParameterHandler &prm)
   {
     enter(prm, "Mesh");
-    declare(prm,
-            "Type",
-            "box",
-            Selection("box|annulus|quarter annulus|quarter cylinder|vessel|gmsh"),
-            "Built-in generator or a Gmsh file. box: boundary ids 0/1 at x min/max, "
-            "2/3 at y min/max, 4/5 at z min/max (axisymmetric: 0/1 at r min/max, 2/3 "
-            "at z min/max). annulus (axisymmetric rectangle [inner, outer] x "
-            "[0, length], ids as box). quarter annulus / quarter cylinder (3D, "
-            "x,y >= 0, z in [0, length]): 0 inner surface, 1 outer surface, 2 plane "
-            "x = 0, 3 plane y = 0, 4 z = 0, 5 z = length. vessel (the occlusive thrombus: "
-            "subsection Vessel; axisymmetric r-z half section, or the 3D quarter segment): "
-            "material 0 thrombus, 1 wall; 0 mid-plane z = 0, 1 axis r = 0 (axisymmetric), 2 "
-            "blood surface of the thrombus, 3 inner wall surface beyond the thrombus, 4 outer "
-            "wall surface, 5 wall end, 6/7 planes x = 0 / y = 0 (3D).");
-    declare(prm,
-            "File",
-            "",
-            Anything(),
-            "Gmsh .msh file (Type = gmsh); physical tags become boundary and material ids. A "
-            "relative path is relative to the folder of the parameter file.");
-    declare(prm, "Box size", "1, 1, 1", Anything(), "Box edge lengths in x, y(, z) [mm].");
-    declare(prm, "Box subdivisions", "1, 1, 4", Anything(), "Cells per box edge.");
-    declare(prm, "Inner radius", "0", Double(0, inf), "Annulus inner radius [mm].");
-    declare(prm, "Outer radius", "1", Double(0, inf), "Annulus/cylinder outer radius [mm].");
-    declare(prm, "Length", "1", Double(0, inf), "Annulus/cylinder length along z [mm].");
-    declare(prm, "Radial cells", "4", Integer(1, 10000), "Cells across the radius.");
-    declare(prm, "Axial cells", "4", Integer(1, 10000), "Cells along the length.");
+    declare_mesh_type(prm);
     declare(prm, "Global refinements", "0", Integer(0, 10), "Uniform refinements.");
     declare(prm,
             "Check size",
@@ -118,34 +94,7 @@ namespace thrombosim
             Integer(0, 255),
             "A boundary id that names the mixture/solid interface in 'Boundary "
             "conditions/Concentration' (e.g. cells entering from the wall).");
-    enter(prm, "Vessel");
-    declare(prm, "Thrombus radius", "0.6", Double(0, inf), "= inner wall radius [mm] (Table 1).");
-    declare(prm,
-            "Thrombus half length",
-            "2",
-            Double(0, inf),
-            "Half the thrombus length, the mid-plane at z = 0 [mm] (Table 1: length 4).");
-    declare(prm, "Wall thickness", "0.1", Double(0, inf), "[mm] (Table 1).");
-    declare(prm,
-            "Wall half length",
-            "4",
-            Double(0, inf),
-            "Half the modelled vein length [mm] (Table 1: length 8).");
-    declare(prm, "Thrombus radial cells", "6", Integer(1, 10000), "Cells along a radius.");
-    declare(prm, "Wall radial cells", "2", Integer(1, 10000), "Cells through the wall.");
-    declare(prm, "Thrombus axial cells", "8", Integer(1, 10000), "Cells along z in the thrombus.");
-    declare(prm,
-            "Wall axial cells",
-            "4",
-            Integer(1, 10000),
-            "Cells along z in the wall beyond the thrombus.");
-    declare(prm,
-            "Grading",
-            "1",
-            Double(1, 1000),
-            "Largest over smallest cell of each graded row: cells shrink toward the wall and "
-            "toward the blood surface (1: uniform).");
-    leave(prm);
+    declare_mesh_type_parameters(prm); // the types' own, Mesh/Vessel last
     leave(prm);
   }
 

@@ -28,6 +28,7 @@ namespace thrombosim
   using parameters_internal::parse_id;
   using parameters_internal::parse_id_list;
   using parameters_internal::permeability_quantity;
+  using parameters_internal::read_mesh_type;
 
   /** Problem. */
   static void
@@ -39,29 +40,15 @@ namespace thrombosim
   }
 
 
-  /** Mesh, with its subsection Vessel. */
+  /** Mesh: the selected type's parameters (read_mesh_type) and what every type shares. */
   static void
   parse_mesh(ParameterHandler &prm, Parameters &p)
   {
     prm.enter_subsection("Mesh");
-    p.mesh.type     = prm.get("Type");
-    p.mesh.file     = prm.get("File");
-    p.mesh.box_size = parse_numbers(prm.get("Box size"), "Mesh/Box size");
-    for (const double s : parse_numbers(prm.get("Box subdivisions"), "Mesh/Box subdivisions"))
-      {
-        if (s < 1 || s != static_cast<unsigned int>(s))
-          throw InputError("Mesh/Box subdivisions: '" + std::to_string(s) +
-                           "' must be a positive integer");
-        p.mesh.box_subdivisions.push_back(static_cast<unsigned int>(s));
-      }
-    for (const double s : p.mesh.box_size)
-      if (!(s > 0))
-        throw InputError("Mesh/Box size: every edge length must be positive");
-    p.mesh.inner_radius = prm.get_double("Inner radius");
+    p.mesh.type      = prm.get("Type");
+    p.mesh.generator = read_mesh_type(prm);
+    // declared by the radial types (mesh/types/radial.h), read for every type
     p.mesh.outer_radius = prm.get_double("Outer radius");
-    p.mesh.length       = prm.get_double("Length");
-    p.mesh.radial_cells = prm.get_integer("Radial cells");
-    p.mesh.axial_cells  = prm.get_integer("Axial cells");
     p.mesh.refinements  = prm.get_integer("Global refinements");
     p.mesh.distortion   = prm.get_double("Distortion");
     for (const std::string &entry : split(prm.get("Region boxes"), ';'))
@@ -87,18 +74,6 @@ namespace thrombosim
       parse_id_list(prm.get("Solid regions"), "Mesh/Solid regions: material id", max_material_id);
     p.mesh.interface_id = prm.get_integer("Interface id");
     p.mesh.check_size   = prm.get_bool("Check size");
-    prm.enter_subsection("Vessel");
-    auto &v                = p.mesh.vessel;
-    v.thrombus_radius      = prm.get_double("Thrombus radius");
-    v.thrombus_half_length = prm.get_double("Thrombus half length");
-    v.wall_thickness       = prm.get_double("Wall thickness");
-    v.wall_half_length     = prm.get_double("Wall half length");
-    v.n_radial_thrombus    = prm.get_integer("Thrombus radial cells");
-    v.n_radial_wall        = prm.get_integer("Wall radial cells");
-    v.n_axial_thrombus     = prm.get_integer("Thrombus axial cells");
-    v.n_axial_wall         = prm.get_integer("Wall axial cells");
-    v.grading              = prm.get_double("Grading");
-    prm.leave_subsection();
     prm.leave_subsection();
   }
 
@@ -449,22 +424,7 @@ namespace thrombosim
   static void
   check_across_sections(const Parameters &p)
   {
-    if (p.mesh.type == "gmsh" && p.mesh.file.empty())
-      throw InputError("Mesh/File: Type = gmsh needs a file name");
-    if ((p.mesh.type == "quarter annulus" || p.mesh.type == "quarter cylinder") && p.axisymmetric)
-      throw InputError("Mesh/Type = " + p.mesh.type +
-                       " is a 3D mesh; use annulus or box for "
-                       "Problem/Geometry = axisymmetric");
-    if (p.mesh.type == "annulus" && !p.axisymmetric)
-      throw InputError(
-        "Mesh/Type = annulus is the axisymmetric r-z mesh; in 3D use quarter annulus");
-    if (p.mesh.type == "box" &&
-        (p.mesh.box_size.size() != p.dim() || p.mesh.box_subdivisions.size() != p.dim()))
-      throw InputError("Mesh/Box size and Box subdivisions need " + std::to_string(p.dim()) +
-                       " values each for this geometry");
-    if (p.mesh.inner_radius >= p.mesh.outer_radius &&
-        (p.mesh.type == "annulus" || p.mesh.type == "quarter annulus"))
-      throw InputError("Mesh: Inner radius must be smaller than Outer radius");
+    p.mesh.generator->check(p.axisymmetric);
     if (p.fe.degree_p > p.fe.degree_u)
       throw InputError("Finite element: Pressure degree must not exceed Displacement degree");
   }

@@ -71,8 +71,32 @@ namespace thrombosim::parameters_internal
                  const double       max,
                  const std::string &help)
   {
-    if (declared.insert(current_section() + name).second)
+    if (first_visit(name))
       declare(prm, name, shortest(value), dealii::Patterns::Double(min, max), help);
+  }
+
+  void
+  Declarer::integer(const std::string &name,
+                    unsigned int      &value,
+                    const int          min,
+                    const int          max,
+                    const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, std::to_string(value), dealii::Patterns::Integer(min, max), help);
+  }
+
+  void
+  Declarer::text(const std::string &name, std::string &value, const std::string &help)
+  {
+    if (first_visit(name))
+      declare(prm, name, value, dealii::Patterns::Anything(), help);
+  }
+
+  bool
+  Declarer::first_visit(const std::string &name)
+  {
+    return declared.insert(current_section() + name).second;
   }
 
   void
@@ -95,6 +119,22 @@ namespace thrombosim::parameters_internal
                const std::string &)
   {
     value = prm.get_double(name);
+  }
+
+  void
+  Reader::integer(const std::string &name,
+                  unsigned int      &value,
+                  const int,
+                  const int,
+                  const std::string &)
+  {
+    value = prm.get_integer(name);
+  }
+
+  void
+  Reader::text(const std::string &name, std::string &value, const std::string &)
+  {
+    value = prm.get(name);
   }
 
   void

@@ -13,6 +13,7 @@
 #include <thrombosim/base/parameter_visitor.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/transport_law.h>
+#include <thrombosim/mesh/mesh_type.h>
 
 #include <memory>
 #include <set>
@@ -112,8 +113,20 @@ namespace thrombosim::parameters_internal
          const double       min,
          const double       max,
          const std::string &help) override;
+    void
+    integer(const std::string &name,
+            unsigned int      &value,
+            const int          min,
+            const int          max,
+            const std::string &help) override;
+    void
+    text(const std::string &name, std::string &value, const std::string &help) override;
 
   private:
+    /** False (and remembered) if @p name was declared in this section before. */
+    bool
+    first_visit(const std::string &name);
+
     dealii::ParameterHandler &prm;
     std::set<std::string>     declared;
   };
@@ -132,6 +145,11 @@ namespace thrombosim::parameters_internal
     void
     real(const std::string &name, double &value, const double, const double, const std::string &)
       override;
+    void
+    integer(const std::string &name, unsigned int &value, const int, const int, const std::string &)
+      override;
+    void
+    text(const std::string &name, std::string &value, const std::string &) override;
 
   private:
     dealii::ParameterHandler &prm;
@@ -154,6 +172,24 @@ namespace thrombosim::parameters_internal
                      const std::string                              &name,
                      const materials::TransportQuantity             &quantity,
                      const std::vector<materials::TransportLawType> &laws);
+
+  /**
+   * Declares Mesh/Type, the selection of one of mesh::mesh_types() (the first the default;
+   * its help each type's), in the current subsection (Mesh).
+   */
+  void
+  declare_mesh_type(dealii::ParameterHandler &prm);
+
+  /** Declares every mesh type's parameters, in the current subsection (Mesh). */
+  void
+  declare_mesh_type_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * The selected type's generator with its parameters, from the current subsection (Mesh).
+   * Every type's parameters are read (and their lists checked), the selected one's kept.
+   */
+  std::shared_ptr<const mesh::Generator>
+  read_mesh_type(dealii::ParameterHandler &prm);
 
   /** The permeability (Material/Permeability) and a solute's diffusivity (Solutes/<name>). */
   materials::TransportQuantity

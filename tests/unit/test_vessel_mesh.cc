@@ -1,4 +1,4 @@
-// Tests of the built-in vessel mesh (problems/vessel_mesh.h): volumes, boundary areas and ids,
+// Tests of the built-in vessel mesh (mesh/vessel_mesh.h): volumes, boundary areas and ids,
 // the conforming thrombus-wall interface, and the grading, in both forms (axisymmetric r-z and
 // the 3D quarter segment). References are the exact measures of the cylinders and annuli.
 
@@ -11,7 +11,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 
-#include <thrombosim/problems/vessel_mesh.h>
+#include <thrombosim/mesh/vessel_mesh.h>
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@
 #include <vector>
 
 using namespace dealii;
-using namespace thrombosim::problems;
+using namespace thrombosim::mesh;
 
 namespace
 {

@@ -53,5 +53,17 @@ namespace thrombosim
          const double       min,
          const double       max,
          const std::string &help) = 0;
+
+    /** An integer parameter in [@p min, @p max], likewise. */
+    virtual void
+    integer(const std::string &name,
+            unsigned int      &value,
+            const int          min,
+            const int          max,
+            const std::string &help) = 0;
+
+    /** A text parameter (any string: a file name, a list its owner reads), likewise. */
+    virtual void
+    text(const std::string &name, std::string &value, const std::string &help) = 0;
   };
 } // namespace thrombosim

@@ -26,6 +26,11 @@ namespace thrombosim::materials
   class TransportLaw;
 }
 
+namespace thrombosim::mesh
+{
+  class Generator;
+}
+
 namespace thrombosim
 {
   /** One boundary condition entry: boundary id, (component,) value and load curve. */
@@ -50,16 +55,16 @@ namespace thrombosim
 
     struct Mesh
     {
-      std::string               type = "box";
-      std::string               file;
-      std::vector<double>       box_size;
-      std::vector<unsigned int> box_subdivisions;
-      double                    inner_radius = 0.;
-      double                    outer_radius = 1.;
-      double                    length       = 1.;
-      unsigned int              radial_cells = 4;
-      unsigned int              axial_cells  = 4;
-      unsigned int              refinements  = 0;
+      /** Mesh/Type: the name of one of mesh::mesh_types(). */
+      std::string type = "box";
+      /** That type's mesh with its parameters (mesh/mesh_type.h). */
+      std::shared_ptr<const mesh::Generator> generator;
+      /**
+       * Mesh/Outer radius (of the radial types), whatever the type: the length scale of the
+       * axis tolerance of the axisymmetric boundary conditions.
+       */
+      double       outer_radius = 1.;
+      unsigned int refinements  = 0;
       /** Refuse a mesh whose estimated memory exceeds the machine's (Mesh/Check size). */
       bool   check_size = true;
       double distortion = 0.;
@@ -69,16 +74,7 @@ namespace thrombosim
         unsigned int          id = 0;
         std::array<double, 3> lo{{0., 0., 0.}}, hi{{0., 0., 0.}};
       };
-      std::vector<RegionBox> region_boxes;
-      /** Mesh/Vessel: the occlusive thrombus in its vein (problems/vessel_mesh.h). */
-      struct Vessel
-      {
-        double       thrombus_radius = 0., thrombus_half_length = 0.;
-        double       wall_thickness = 0., wall_half_length = 0.;
-        unsigned int n_radial_thrombus = 0, n_radial_wall = 0;
-        unsigned int n_axial_thrombus = 0, n_axial_wall = 0;
-        double       grading = 1.;
-      } vessel;
+      std::vector<RegionBox>    region_boxes;
       std::vector<unsigned int> solid_regions;      // material ids with u only (a vessel wall)
       unsigned int              interface_id = 100; // names the mixture/solid interface
     } mesh;

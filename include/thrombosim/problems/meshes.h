@@ -2,9 +2,9 @@
 
 /**
  * @file
- * The meshes of the built-in Mesh/Type values (box, annulus, quarter annulus, quarter
- * cylinder) and Gmsh input, with the material ids of Mesh/Region boxes, refined
- * Mesh/Global refinements times. Boundary ids of the built-in types: see Mesh/Type.
+ * The mesh of the Mesh section: the selected type's coarse mesh (mesh/mesh_type.h, one file
+ * per type in source/mesh/types/), checked for size, distorted, with the material ids of
+ * Mesh/Region boxes, refined Mesh/Global refinements times. Boundary ids: see Mesh/Type.
  */
 
 #include <deal.II/distributed/tria.h>

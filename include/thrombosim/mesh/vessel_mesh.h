@@ -32,9 +32,17 @@
 
 #include <vector>
 
-namespace thrombosim::problems
+namespace thrombosim
 {
-  /** The geometry and the cell counts of the vessel mesh (defaults: MODEL.md section 6). */
+  class ParameterVisitor;
+}
+
+namespace thrombosim::mesh
+{
+  /**
+   * The geometry and the cell counts of the vessel mesh (Mesh/Vessel; defaults: MODEL.md
+   * section 6).
+   */
   struct VesselMesh
   {
     /** Thrombus radius R = inner wall radius (mm). */
@@ -56,6 +64,13 @@ namespace thrombosim::problems
     unsigned int n_axial_wall = 4;
     /** Largest over smallest cell of each graded row (>= 1; 1 = uniform). */
     double grading = 1.;
+
+    /**
+     * Declares (or reads) them in Mesh/Vessel, each default the member's initial value
+     * (base/parameter_visitor.h; source/mesh/types/vessel.cc).
+     */
+    void
+    parameters(ParameterVisitor &v);
 
     /** Throws InputError naming the bad member unless the geometry and counts make sense. */
     void
@@ -96,4 +111,4 @@ namespace thrombosim::problems
   template <int dim>
   void
   make_vessel_mesh(const VesselMesh &geometry, dealii::Triangulation<dim> &coarse);
-} // namespace thrombosim::problems
+} // namespace thrombosim::mesh

@@ -1,4 +1,4 @@
-// The built-in vessel mesh (see include/thrombosim/problems/vessel_mesh.h).
+// The built-in vessel mesh (see include/thrombosim/mesh/vessel_mesh.h).
 
 #include <deal.II/base/table.h>
 #include <deal.II/grid/grid_generator.h>
@@ -6,13 +6,13 @@
 #include <deal.II/grid/tria.h>
 
 #include <thrombosim/base/exceptions.h>
-#include <thrombosim/problems/vessel_mesh.h>
+#include <thrombosim/mesh/vessel_mesh.h>
 
 #include <cmath>
 #include <set>
 #include <string>
 
-namespace thrombosim::problems
+namespace thrombosim::mesh
 {
   using dealii::Point;
   using dealii::Triangulation;
@@ -301,4 +301,4 @@ namespace thrombosim::problems
     transfinite.initialize(coarse);
     coarse.set_manifold(vessel_ids::transfinite_manifold, transfinite);
   }
-} // namespace thrombosim::problems
+} // namespace thrombosim::mesh
