@@ -136,7 +136,7 @@ thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
 thrombosim_test(test_occlusive tests/regression/test_occlusive.cc)
 # The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
 thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
-  tests/unit/test_vessel_mesh.cc)
+  tests/unit/test_vessel_mesh.cc tests/unit/test_mesh_types.cc)
 # The wall in the FE problem: closed-form tube, locking, Jacobian, Newton (issue 11).
 thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
 
