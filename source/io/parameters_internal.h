@@ -13,6 +13,7 @@
 #include <thrombosim/base/parameter_visitor.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/transport_law.h>
+#include <thrombosim/mesh/mesh_type.h>
 
 #include <memory>
 #include <set>
@@ -192,6 +193,24 @@ namespace thrombosim::parameters_internal
                 const std::vector<materials::TransportLawType> &laws,
                 const std::string                              &help,
                 std::shared_ptr<const materials::TransportLaw> &law);
+
+  /**
+   * Declares Mesh/Type, the selection of one of mesh::mesh_types() (the first the default;
+   * its help each type's), in the current subsection (Mesh).
+   */
+  void
+  declare_mesh_type(dealii::ParameterHandler &prm);
+
+  /** Declares every mesh type's parameters, in the current subsection (Mesh). */
+  void
+  declare_mesh_type_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * The selected type's generator with its parameters, from the current subsection (Mesh).
+   * Every type's parameters are read (and their lists checked), the selected one's kept.
+   */
+  std::shared_ptr<const mesh::Generator>
+  read_mesh_type(dealii::ParameterHandler &prm);
 
   /** The permeability (Material/Permeability) and a solute's diffusivity (Solutes/<name>). */
   materials::TransportQuantity
