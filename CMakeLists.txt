@@ -38,6 +38,14 @@ add_library(thrombosim_lib
   source/physics/mixture_material.cc
   source/assembly/discretisation.cc
   source/assembly/boundary_conditions.cc
+  source/assembly/boundary_condition_registry.cc
+  source/assembly/boundary_conditions/displacement.cc
+  source/assembly/boundary_conditions/pressure.cc
+  source/assembly/boundary_conditions/fluid_pressure.cc
+  source/assembly/boundary_conditions/concentration.cc
+  source/assembly/boundary_conditions/solute_flux.cc
+  source/assembly/boundary_conditions/fluid_flux.cc
+  source/assembly/boundary_conditions/traction.cc
   source/assembly/mixture_assembler.cc
   source/assembly/mixture_assembler_matrix.cc
   source/assembly/wall_cell.cc
@@ -116,7 +124,8 @@ thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fi
 target_compile_definitions(test_materials PRIVATE
   THROMBOSIM_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 thrombosim_test(test_regression tests/regression/test_biphasic.cc)
-thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc)
+thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc
+  tests/regression/test_boundary_registry.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
 thrombosim_test(test_cli tests/regression/test_cli.cc tests/regression/test_solvers.cc
   tests/regression/test_first_user.cc)

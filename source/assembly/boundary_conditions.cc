@@ -1,18 +1,19 @@
 /**
  * @file
- * The boundary conditions of a run at time t (assembly/boundary_conditions.h).
+ * The boundary conditions of a run at time t (assembly/boundary_conditions.h): the framework
+ * over the registered kinds.
  */
 
 #include <deal.II/base/function.h>
 #include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_values_extractors.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <thrombosim/assembly/boundary_conditions.h>
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
-#include <thrombosim/io/parameters.h>
+#include <thrombosim/base/text.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace thrombosim
@@ -20,12 +21,10 @@ namespace thrombosim
   using namespace dealii;
 
   bool
-  FaceLoads::acts_on(const types::boundary_id b, const unsigned int n_solutes) const
+  FaceLoads::acts_on(const types::boundary_id b) const
   {
-    if (pressure.count(b) || fluid_flux.count(b))
-      return true;
-    for (unsigned int k = 0; k < n_solutes; ++k)
-      if (solute_flux.count({b, k}))
+    for (const auto &loads : by_kind)
+      if (loads.count(b))
         return true;
     return false;
   }
@@ -33,15 +32,108 @@ namespace thrombosim
 
 
   template <int dim>
-  BoundaryConditions<dim>::BoundaryConditions(const Discretisation<dim> &disc,
-                                              const Parameters          &par,
-                                              const LoadCurveRegistry   &curves,
-                                              const double               R_theta_Phi)
+  BoundaryConditions<dim>::BoundaryConditions(const Discretisation<dim>       &disc,
+                                              const BoundaryConditionSettings &settings,
+                                              const BoundaryContext           &context,
+                                              const LoadCurveRegistry         &curves,
+                                              const double                     R_theta_Phi)
     : disc(disc)
-    , par(par)
-    , curves(curves)
+    , context(context)
     , R_theta_Phi(R_theta_Phi)
-  {}
+    , settings(settings)
+    , curves(curves)
+  {
+    for (const BoundaryConditionType &type : boundary_condition_types())
+      {
+        std::unique_ptr<BoundaryCondition<dim>> kind;
+        if constexpr (dim == 2)
+          kind = type.create_2d();
+        else
+          kind = type.create_3d();
+        kind_list.emplace_back(std::move(kind));
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  BoundaryConditions<dim>::check_curves_and_components() const
+  {
+    const std::string              allowed = disc.axisymmetric ? "r z" : "x y z";
+    const std::vector<std::string> ok      = words(allowed);
+    for (const BoundaryConditionType &type : boundary_condition_types())
+      for (const BoundaryEntry &e : settings.of(type.name))
+        {
+          const std::string where = "Boundary conditions/" + type.name + ": entry '" + e.text + "'";
+          if (!curves.has(e.curve))
+            throw InputError(where + " uses load curve '" + e.curve +
+                             "', which 'Load curves/Curves' does not define");
+          if (type.component == BoundaryComponent::direction &&
+              ok.end() == std::find(ok.begin(), ok.end(), e.component))
+            throw InputError(where + ": component '" + e.component + "' of boundary " +
+                             std::to_string(e.boundary_id) + " is not one of: " + allowed);
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  BoundaryConditions<dim>::check_boundary_ids(const std::set<types::boundary_id> &mesh_ids,
+                                              const bool with_interface) const
+  {
+    for (const BoundaryConditionType &type : boundary_condition_types())
+      for (const BoundaryEntry &e : settings.of(type.name))
+        {
+          if (mesh_ids.count(e.boundary_id) ||
+              (with_interface && type.on_interface && e.boundary_id == context.interface_id))
+            continue;
+          std::string present;
+          for (const auto id : mesh_ids)
+            present += " " + std::to_string(id);
+          if (with_interface && type.on_interface)
+            present += " " + std::to_string(context.interface_id) + " (the interface)";
+          throw InputError("Boundary conditions/" + type.name + ": entry '" + e.text +
+                           "': the mesh has no boundary id " + std::to_string(e.boundary_id) +
+                           " (ids present:" + present + ")");
+        }
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BoundaryConditions<dim>::slot(const BoundaryConditionType &type, const BoundaryEntry &e) const
+  {
+    switch (type.component)
+      {
+        case BoundaryComponent::direction:
+          return direction_index(e.component);
+        case BoundaryComponent::solute:
+          return solute_index(e.component);
+        default:
+          return 0;
+      }
+  }
+
+
+
+  template <int dim>
+  double
+  BoundaryConditions<dim>::value(const BoundaryEntry &e, const double t) const
+  {
+    return e.value * curves.get(e.curve).value(t);
+  }
+
+
+
+  template <int dim>
+  double
+  BoundaryConditions<dim>::curve_value(const BoundaryEntry &e, const double t) const
+  {
+    return curves.get(e.curve).value(t);
+  }
 
 
 
@@ -49,14 +141,13 @@ namespace thrombosim
   FaceLoads
   BoundaryConditions<dim>::face_loads(const double time) const
   {
-    FaceLoads l;
-    for (const BoundaryEntry &e : par.bc.pressure)
-      l.pressure[e.boundary_id] += e.value * curves.get(e.curve).value(time);
-    for (const BoundaryEntry &e : par.bc.fluid_flux)
-      l.fluid_flux[e.boundary_id] += e.value * curves.get(e.curve).value(time);
-    for (const BoundaryEntry &e : par.bc.solute_flux)
-      l.solute_flux[{e.boundary_id, solute_index(e.component)}] +=
-        e.value * curves.get(e.curve).value(time);
+    const auto &types = boundary_condition_types();
+    FaceLoads   l;
+    l.by_kind.resize(types.size());
+    for (unsigned int k = 0; k < types.size(); ++k)
+      if (kind_list[k]->has_face_term())
+        for (const BoundaryEntry &e : settings.of(types[k].name))
+          l.by_kind[k][e.boundary_id][slot(types[k], e)] += value(e, time);
     return l;
   }
 
@@ -67,63 +158,19 @@ namespace thrombosim
   BoundaryConditions<dim>::compute_dirichlet_targets(const double t)
   {
     dirichlet_targets.clear();
-    const unsigned int               n_components = disc.n_components;
-    const unsigned int               n_solutes    = disc.n_solutes;
-    const FEValuesExtractors::Scalar pressure(dim);
-    auto                             component_of = [&](const std::string &c) -> unsigned int {
-      if (disc.axisymmetric)
-        return c == "r" ? 0 : 1;
-      return c == "x" ? 0 : (c == "y" ? 1 : 2);
-    };
-    for (const BoundaryEntry &e : par.bc.displacement)
-      {
-        ComponentMask mask(n_components, false);
-        mask.set(component_of(e.component), true);
-        const double v = e.value * curves.get(e.curve).value(t);
-        for (const auto dof : boundary_dofs(e.boundary_id, mask))
-          dirichlet_targets[dof] = v;
-      }
-    // A prescribed fluid pressure p is continuous with a bath holding the boundary's
-    // concentrations c*: p-tilde = p - R theta Phi sum c* (MODEL.md section 7).
-    for (const BoundaryEntry &e : par.bc.fluid_pressure)
-      {
-        double v = e.value * curves.get(e.curve).value(t);
-        for (unsigned int k = 0; k < n_solutes; ++k)
-          v -= R_theta_Phi * bath_concentration(k, e.boundary_id, t);
-        for (const auto dof : boundary_dofs(e.boundary_id, disc.fe.component_mask(pressure)))
-          dirichlet_targets[dof] = v;
-      }
-    // Prescribed concentrations; a load curve at 0 switches the condition off (no flux).
-    for (const BoundaryEntry &e : par.bc.concentration)
-      {
-        const double f = curves.get(e.curve).value(t);
-        if (f == 0.)
-          continue;
-        if (!disc.solid_ids.empty() && e.boundary_id == par.mesh.interface_id)
-          {
-            // On the mixture/solid interface: the mixture side's face dofs of the solute.
-            const unsigned int                   c = dim + 1 + solute_index(e.component);
-            std::vector<types::global_dof_index> fdofs;
-            for (const auto &cell : disc.dof_handler.active_cell_iterators())
-              if (!cell->is_artificial() && !disc.is_solid(cell))
-                for (const auto face : cell->face_indices())
-                  if (!cell->at_boundary(face) &&
-                      disc.solid_ids.count(cell->neighbor(face)->material_id()))
-                    {
-                      const auto &cfe = cell->get_fe();
-                      fdofs.resize(cfe.n_dofs_per_face());
-                      cell->face(face)->get_dof_indices(fdofs, cell->active_fe_index());
-                      for (unsigned int i = 0; i < fdofs.size(); ++i)
-                        if (cfe.face_system_to_component_index(i).first == c)
-                          dirichlet_targets[fdofs[i]] = e.value * f;
-                    }
-            continue;
-          }
-        ComponentMask mask(n_components, false);
-        mask.set(dim + 1 + solute_index(e.component), true);
-        for (const auto dof : boundary_dofs(e.boundary_id, mask))
-          dirichlet_targets[dof] = e.value * f;
-      }
+    const auto &types = boundary_condition_types();
+    for (unsigned int k = 0; k < types.size(); ++k)
+      for (const BoundaryEntry &e : settings.of(types[k].name))
+        kind_list[k]->dirichlet_targets(*this, e, t, dirichlet_targets);
+    add_fixed_solutes_and_axis();
+  }
+
+
+
+  template <int dim>
+  void
+  BoundaryConditions<dim>::add_fixed_solutes_and_axis()
+  {
     // Solutes held fixed: every dof of the field.
     {
       std::vector<types::global_dof_index> dofs;
@@ -136,15 +183,15 @@ namespace thrombosim
             for (unsigned int i = 0; i < dofs.size(); ++i)
               {
                 const unsigned int c = cfe.system_to_component_index(i).first;
-                if (c > dim && par.solutes.list[c - dim - 1].held_fixed)
-                  dirichlet_targets[dofs[i]] = par.solutes.list[c - dim - 1].initial;
+                if (c > dim && context.solutes[c - dim - 1].held_fixed)
+                  dirichlet_targets[dofs[i]] = context.solutes[c - dim - 1].initial;
               }
           }
     }
     if (disc.axisymmetric)
       {
         // u_r = 0 on the symmetry axis r = 0.
-        const double                         tol = 1e-10 * std::max(1., par.mesh.outer_radius);
+        const double                         tol = 1e-10 * std::max(1., context.axis_scale);
         std::vector<types::global_dof_index> dofs;
         for (const auto &cell : disc.dof_handler.active_cell_iterators())
           if (!cell->is_artificial())
@@ -164,6 +211,17 @@ namespace thrombosim
                       dirichlet_targets[dofs[i]] = 0.;
                 }
       }
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BoundaryConditions<dim>::direction_index(const std::string &c) const
+  {
+    if (disc.axisymmetric)
+      return c == "r" ? 0 : 1;
+    return c == "x" ? 0 : (c == "y" ? 1 : 2);
   }
 
   template <int dim>
@@ -199,7 +257,7 @@ namespace thrombosim
   BoundaryConditions<dim>::solute_index(const std::string &name) const
   {
     for (unsigned int k = 0; k < disc.n_solutes; ++k)
-      if (par.solutes.list[k].name == name)
+      if (context.solutes[k].name == name)
         return k;
     throw InputError("unknown solute '" + name + "'");
   }
@@ -210,12 +268,12 @@ namespace thrombosim
                                               const types::boundary_id b,
                                               const double             t) const
   {
-    const auto &sol = par.solutes.list[k];
+    const auto &sol = context.solutes[k];
     if (sol.held_fixed)
       return sol.initial;
-    for (const BoundaryEntry &e : par.bc.concentration)
+    for (const BoundaryEntry &e : settings.of("Concentration"))
       if (e.boundary_id == b && e.component == sol.name)
-        return e.value * curves.get(e.curve).value(t);
+        return value(e, t);
     return 0.;
   }
 

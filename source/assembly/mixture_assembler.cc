@@ -351,85 +351,45 @@ namespace thrombosim
                                         FullMatrix<double>     &cell_matrix,
                                         dealii::Vector<double> &cell_rhs) const
   {
-    const FaceLoads                          &loads          = step.loads;
-    hp::FEFaceValues<dim>                    &hp_face_values = sc.face_values;
-    const unsigned int                        n              = cell->get_fe().n_dofs_per_cell();
-    const std::vector<unsigned int>          &comp           = sc.comp;
-    std::vector<double>                      &N_val          = sc.N_val;
-    std::vector<dealii::Vector<double>>      &fvals          = sc.face_vals;
-    std::vector<std::vector<Tensor<1, dim>>> &fgrads         = sc.face_grads;
+    const FaceLoads &loads = step.loads;
+    const auto      &kinds = bcs.kinds();
+    // The kinds with a load on the face: every face kind of the registry is looked up here,
+    // so none can be left out.
+    std::vector<std::pair<const BoundaryCondition<dim> *, const FaceLoad *>> acting;
     for (const auto f : cell->face_indices())
       {
         if (!cell->face(f)->at_boundary())
           continue;
         const types::boundary_id bid = cell->face(f)->boundary_id();
-        if (!loads.acts_on(bid, disc.n_solutes))
+        acting.clear();
+        for (unsigned int k = 0; k < loads.by_kind.size(); ++k)
+          {
+            const auto it = loads.by_kind[k].find(bid);
+            if (it != loads.by_kind[k].end())
+              acting.emplace_back(kinds[k].get(), &it->second);
+          }
+        if (acting.empty())
           continue;
-        const auto pit = loads.pressure.find(bid);
-        const auto fit = loads.fluid_flux.find(bid);
-        hp_face_values.reinit(cell, f);
-        const FEFaceValues<dim> &ff = hp_face_values.get_present_fe_values();
+        sc.face_values.reinit(cell, f);
+        const FEFaceValues<dim> &ff = sc.face_values.get_present_fe_values();
         const unsigned int       nf = ff.n_quadrature_points;
-        resize_point_data<dim>(nf, disc.n_components, fvals, fgrads);
-        ff.get_function_values(state_ghosted, fvals);
-        ff.get_function_gradients(state_ghosted, fgrads);
+        resize_point_data<dim>(nf, disc.n_components, sc.face_vals, sc.face_grads);
+        ff.get_function_values(state_ghosted, sc.face_vals);
+        ff.get_function_gradients(state_ghosted, sc.face_grads);
         for (unsigned int q = 0; q < nf; ++q)
           {
-            const Point<dim> &x = ff.quadrature_point(q);
-            const double      w = ff.JxW(q) * disc.weight(x);
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                if (comp[i] == dim && fit != loads.fluid_flux.end())
-                  cell_rhs(i) -= step.dt * ff.shape_value(i, q) * fit->second * w;
-                if (comp[i] > dim)
-                  {
-                    const auto it = loads.solute_flux.find({bid, comp[i] - dim - 1});
-                    if (it != loads.solute_flux.end())
-                      cell_rhs(i) -= step.dt * ff.shape_value(i, q) * it->second * w;
-                  }
-              }
-            if (pit == loads.pressure.end())
-              continue;
-            const double   pn = pit->second;
-            Tensor<2, dim> gu;
-            Tensor<1, dim> uv;
-            for (unsigned int a = 0; a < dim; ++a)
-              {
-                uv[a] = fvals[q][a];
-                gu[a] = fgrads[q][a];
-              }
-            const Tensor<2, 3> F =
-              unit_symmetric_tensor<3>() + embed_gradient<dim>(gu, uv, x[0], disc.axisymmetric);
-            const double       J      = determinant(F);
-            const Tensor<2, 3> F_inv  = invert(F);
-            const Tensor<1, 3> N0     = embed_vector<dim>(ff.normal_vector(q));
-            const Tensor<1, 3> FinvTN = transpose(F_inv) * N0;
-            const Tensor<1, 3> t      = (pn * J) * FinvTN; // = -traction * da/dA
-            for (unsigned int i = 0; i < n; ++i)
-              if (comp[i] < dim)
-                cell_rhs(i) -= ff.shape_value(i, q) * t[comp[i]] * w;
-            if (!with_matrix)
-              continue;
-            for (unsigned int i = 0; i < n; ++i)
-              N_val[i] = ff.shape_value(i, q);
-            for (unsigned int j = 0; j < n; ++j)
-              {
-                const unsigned int cj = comp[j];
-                if (cj >= dim)
-                  continue;
-                Tensor<2, 3>         Gj;
-                const Tensor<1, dim> gN = ff.shape_grad(j, q);
-                for (unsigned int b = 0; b < dim; ++b)
-                  Gj[cj][b] = gN[b];
-                if (disc.axisymmetric && cj == 0)
-                  Gj[2][2] = N_val[j] / x[0];
-                const Tensor<2, 3> Lj = Gj * F_inv;
-                const Tensor<1, 3> dt_vec =
-                  (pn * J) * (trace(Lj) * FinvTN - transpose(Lj) * FinvTN);
-                for (unsigned int i = 0; i < n; ++i)
-                  if (comp[i] < dim)
-                    cell_matrix(i, j) += N_val[i] * dt_vec[comp[i]] * w;
-              }
+            const Point<dim>    &x = ff.quadrature_point(q);
+            const FacePoint<dim> p{ff,
+                                   q,
+                                   sc.comp,
+                                   ff.JxW(q) * disc.weight(x),
+                                   step.dt,
+                                   disc.axisymmetric,
+                                   sc.face_vals[q],
+                                   sc.face_grads[q],
+                                   sc.N_val};
+            for (const auto &[kind, load] : acting)
+              kind->face_term(*load, p, with_matrix, cell_matrix, cell_rhs);
           }
       }
   }

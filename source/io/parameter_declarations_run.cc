@@ -216,49 +216,13 @@ namespace thrombosim::parameters_internal
   }
 
 
-  /** Boundary conditions. */
+  /** Boundary conditions: one parameter per registered kind. */
   void
   declare_boundary_conditions(ParameterHandler &prm)
   {
     enter(prm, "Boundary conditions");
-    declare(prm,
-            "Displacement",
-            "",
-            Anything(),
-            "Prescribed displacement 'id component value [curve]; ...' [mm]; "
-            "component x|y|z (axisymmetric r|z). In axisymmetric runs u_r = 0 on the "
-            "axis is added automatically.");
-    declare(prm,
-            "Pressure",
-            "",
-            Anything(),
-            "Normal pressure (follower load, traction -p n) 'id value [curve]; ...' [MPa].");
-    declare(prm,
-            "Fluid pressure",
-            "",
-            Anything(),
-            "Prescribed fluid pressure p of a bath 'id value [curve]; ...' [MPa] (gauge, not "
-            "p-tilde): the boundary's p-tilde is set to p - R theta Phi sum c*, c* the "
-            "boundary's prescribed (or held) concentrations (MODEL.md section 7); 0 = free "
-            "draining.");
-    declare(prm,
-            "Concentration",
-            "",
-            Anything(),
-            "Prescribed concentration 'id solute value [curve]; ...' [nmol/mm^3]; a curve "
-            "that is 0 switches it off (no flux then). Unlisted boundaries: no solute flux.");
-    declare(prm,
-            "Solute flux",
-            "",
-            Anything(),
-            "Prescribed outward referential solute flux 'id solute value [curve]; ...' "
-            "[nmol/(mm^2 s)].");
-    declare(prm,
-            "Fluid flux",
-            "",
-            Anything(),
-            "Prescribed outward referential fluid flux W.N 'id value [curve]; ...' "
-            "[mm/s]. Boundaries without a fluid condition are impermeable.");
+    for (const BoundaryConditionType &type : boundary_condition_types())
+      declare(prm, type.name, "", Anything(), type.help);
     leave(prm);
   }
 

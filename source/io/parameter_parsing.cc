@@ -365,28 +365,30 @@ namespace thrombosim
   }
 
 
-  /** Boundary conditions; the named solutes must be in @p p's solutes. */
+  /** Boundary conditions, one list per registered kind; named solutes must be in @p p's. */
   static void
   parse_boundary_conditions(ParameterHandler &prm, Parameters &p)
   {
     prm.enter_subsection("Boundary conditions");
-    p.bc.displacement   = parse_entries(prm.get("Displacement"), "Displacement", true);
-    p.bc.pressure       = parse_entries(prm.get("Pressure"), "Pressure", false);
-    p.bc.fluid_pressure = parse_entries(prm.get("Fluid pressure"), "Fluid pressure", false);
-    p.bc.fluid_flux     = parse_entries(prm.get("Fluid flux"), "Fluid flux", false);
-    p.bc.concentration  = parse_entries(prm.get("Concentration"), "Concentration", true);
-    p.bc.solute_flux    = parse_entries(prm.get("Solute flux"), "Solute flux", true);
-    for (const auto *list : {&p.bc.concentration, &p.bc.solute_flux})
-      for (const BoundaryEntry &e : *list)
-        {
-          bool known = false;
-          for (const auto &sol : p.solutes.list)
-            known = known || sol.name == e.component;
-          if (!known)
-            throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
-                             " names solute '" + e.component +
-                             "', which 'Solutes/Names' does not list");
-        }
+    p.bc.entries.clear();
+    for (const BoundaryConditionType &type : boundary_condition_types())
+      {
+        std::vector<BoundaryEntry> &list = p.bc.entries[type.name];
+        list =
+          parse_entries(prm.get(type.name), type.name, type.component != BoundaryComponent::none);
+        if (type.component != BoundaryComponent::solute)
+          continue;
+        for (const BoundaryEntry &e : list)
+          {
+            bool known = false;
+            for (const auto &sol : p.solutes.list)
+              known = known || sol.name == e.component;
+            if (!known)
+              throw InputError("Boundary conditions/" + type.name + ": entry '" + e.text +
+                               "' names solute '" + e.component +
+                               "', which 'Solutes/Names' does not list");
+          }
+      }
     prm.leave_subsection();
   }
 

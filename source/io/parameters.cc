@@ -74,6 +74,8 @@ namespace thrombosim
                              (with_component ? "id component value [curve]" : "id value [curve]") +
                              "'");
           BoundaryEntry e;
+          for (const std::string &word : w)
+            e.text += (e.text.empty() ? "" : " ") + word;
           e.boundary_id =
             parse_id(w[0], "Boundary conditions/" + name + ": boundary id", max_boundary_id);
           if (with_component)

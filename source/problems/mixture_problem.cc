@@ -94,6 +94,17 @@ namespace thrombosim
       s.line_search        = par.newton.line_search;
       return s;
     }
+
+    BoundaryContext
+    boundary_context(const Parameters &par)
+    {
+      BoundaryContext c;
+      for (const auto &sol : par.solutes.list)
+        c.solutes.push_back({sol.name, sol.held_fixed, sol.initial});
+      c.interface_id = par.mesh.interface_id;
+      c.axis_scale   = par.mesh.outer_radius;
+      return c;
+    }
   } // namespace
 
 
@@ -110,7 +121,7 @@ namespace thrombosim
     , tria(MPI_COMM_WORLD)
     , disc(MPI_COMM_WORLD, par_in.axisymmetric, par_in.solutes.list.size(), tria)
     , material(material_settings(par_in))
-    , bcs(disc, par, curves, material.transport().R_theta_Phi)
+    , bcs(disc, par.bc, boundary_context(par_in), curves, material.transport().R_theta_Phi)
     , assembler(disc, material, bcs)
     , linear_solver(linear_solver_settings(par_in))
     , newton(newton_settings(par_in), 2 + par_in.solutes.list.size())
@@ -128,29 +139,10 @@ namespace thrombosim
         throw InputError(std::string("Load curves/Curves: ") + e.what());
       }
     add_stage_curves(par, curves);
-    for (const auto *list : {&par.bc.displacement,
-                             &par.bc.pressure,
-                             &par.bc.fluid_pressure,
-                             &par.bc.fluid_flux,
-                             &par.bc.concentration,
-                             &par.bc.solute_flux})
-      for (const BoundaryEntry &e : *list)
-        if (!curves.has(e.curve))
-          throw InputError("Boundary conditions: boundary " + std::to_string(e.boundary_id) +
-                           " uses load curve '" + e.curve +
-                           "', which 'Load curves/Curves' does not define");
+    bcs.check_curves_and_components();
     if (!curves.has(par.thrombus.active_stress_curve))
       throw InputError("Thrombus/Active stress curve: '" + par.thrombus.active_stress_curve +
                        "' is not defined in 'Load curves/Curves'");
-    for (const BoundaryEntry &e : par.bc.displacement)
-      {
-        const std::string              allowed = par.axisymmetric ? "r z" : "x y z";
-        const std::vector<std::string> ok      = thrombosim::words(allowed);
-        if (ok.end() == std::find(ok.begin(), ok.end(), e.component))
-          throw InputError("Boundary conditions/Displacement: component '" + e.component +
-                           "' of boundary " + std::to_string(e.boundary_id) +
-                           " is not one of: " + allowed);
-      }
   }
 
 

@@ -42,25 +42,7 @@ namespace thrombosim
     std::set<types::boundary_id>                 ids;
     for (const auto &v : all)
       ids.insert(v.begin(), v.end());
-    auto check = [&](const std::vector<BoundaryEntry> &list, const std::string &name) {
-      for (const BoundaryEntry &e : list)
-        if (!ids.count(e.boundary_id))
-          {
-            std::string present;
-            for (const auto id : ids)
-              present += " " + std::to_string(id);
-            throw InputError("Boundary conditions/" + name + ": the mesh has no boundary id " +
-                             std::to_string(e.boundary_id) + " (ids present:" + present + ")");
-          }
-    };
-    check(par.bc.displacement, "Displacement");
-    check(par.bc.pressure, "Pressure");
-    check(par.bc.fluid_pressure, "Fluid pressure");
-    check(par.bc.fluid_flux, "Fluid flux");
-    if (!par.mesh.solid_regions.empty())
-      ids.insert(par.mesh.interface_id);
-    check(par.bc.concentration, "Concentration");
-    check(par.bc.solute_flux, "Solute flux");
+    bcs.check_boundary_ids(ids, !par.mesh.solid_regions.empty());
     for (const unsigned int id : par.output.boundary_reports)
       {
         if (!par.mesh.solid_regions.empty() && id == par.mesh.interface_id)

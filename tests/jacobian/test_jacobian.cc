@@ -334,3 +334,51 @@ TEST(Jacobian, ThreeDimensionalThrombusWithHolmesMow)
                     std::string(case_3d) + solutes + thrombus,
                     holmes_mow);
 }
+
+// Requirement: with the dead-load traction (Boundary conditions/Traction) the Jacobian still
+// equals central finite differences to 1e-6 relative: the load adds to the residual only, so
+// an assembly that made it depend on the state without its derivative would fail here. 3D
+// beside the follower pressure, and axisymmetric on faces of the mixture and of the solid
+// region (z = 0.6 spans both, r = 0.7 is the solid's).
+TEST(Jacobian, Traction)
+{
+  expect_consistent("3D, traction",
+                    case_3d,
+                    {"Boundary conditions/Traction=5 x 0.03 ramp; 5 z -0.02 ramp; 3 y 0.01"});
+  const std::string regions = R"(
+subsection Problem
+  set Geometry = axisymmetric
+end
+subsection Mesh
+  set Type = box
+  set Box size = 0.7, 0.6
+  set Box subdivisions = 3, 2
+  set Distortion = 0.2
+  set Region boxes = 1: 0.45 0.7 0 0.6
+  set Solid regions = 1
+end
+subsection Material
+  subsection Ground substance
+    set mu = 0.3
+    set lambda = 0.5
+  end
+  subsection Permeability
+    set p0 = 0.02
+    set p1 = 0.05
+  end
+end
+subsection Time
+  set End time = 10
+  set Initial step = 0.5
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 1 1
+end
+subsection Boundary conditions
+  set Displacement = 2 z 0
+  set Traction = 1 r 0.03 ramp; 1 z 0.02 ramp; 3 r 0.02 ramp; 3 z 0.04 ramp
+  set Fluid pressure = 3 0
+end
+)";
+  expect_consistent("axisymmetric regions, traction", regions);
+}

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 
 using namespace thrombosim;
@@ -332,6 +333,116 @@ TEST(LargeDeformation, NewtonConvergesQuadratically)
       }
   std::cout << "quadratic convergence checked on " << checked << " iteration pairs" << std::endl;
   EXPECT_GT(checked, 2u);
+}
+
+namespace
+{
+  /**
+   * The unit block of a compressible neo-Hookean solid, S = mu (I - C^-1) + lambda ln J C^-1,
+   * under a dead-load traction T on x = 1, lateral faces free: F = diag(a, b, b) with
+   * P_yy = (mu (b^2 - 1) + lambda ln J) / b = 0 and P_xx = (mu (a^2 - 1) + lambda ln J) / a = T,
+   * so P_xx = mu (a^2 - b^2) / a = T gives a(b) and lambda ln(a b^2) + mu (b^2 - 1) = 0, which
+   * increases with b, gives b (bisection to round-off). Returns {a, b}.
+   */
+  std::pair<double, double>
+  uniaxial_dead_load_stretches(const double mu, const double lambda, const double T)
+  {
+    const auto a_of = [&](const double b) {
+      return (T + std::sqrt(T * T + 4. * mu * mu * b * b)) / (2. * mu);
+    };
+    double lo = 0.2, hi = 2.;
+    for (int i = 0; i < 200; ++i)
+      {
+        const double b                                                   = 0.5 * (lo + hi);
+        const double a                                                   = a_of(b);
+        (lambda * std::log(a * b * b) + mu * (b * b - 1.) > 0 ? hi : lo) = b;
+      }
+    const double b = 0.5 * (lo + hi);
+    return {a_of(b), b};
+  }
+} // namespace
+
+// Requirement (issue 26, the traction as the worked example of a new boundary condition): a
+// unit block on rollers at x = 0, y = 0, z = 0, the other faces free, pulled by the dead load
+// Traction = 1 x T, stretches homogeneously to F = diag(a, b, b) of the closed form above,
+// drained mixture (p = 0 on the free faces, at equilibrium after the consolidation) and
+// compressible neo-Hookean solid region alike; the supports on x = 0 carry the force T times
+// the reference area. One Q2 cell represents the homogeneous state exactly, so what remains is
+// round-off, the Newton tolerance and, for the mixture, the remaining consolidation: measured
+// 2.2e-16 in the stretches and the force (printed), asserted to 1e-12. (The traction taken as a
+// follower load, or its component on the wrong axis, misses a by 1e-2 and more.)
+TEST(LargeDeformation, UniaxialDeadLoadTraction)
+{
+  const double mu = 0.5, lambda = 0.3, T = 0.2;
+  for (const bool solid : {false, true})
+    {
+      std::ostringstream prm;
+      prm << R"(
+subsection Mesh
+  set Type = box
+  set Box size = 1, 1, 1
+  set Box subdivisions = 1, 1, 1
+)" << (solid ? "  set Region boxes = 1: 0 1 0 1 0 1\n  set Solid regions = 1\n" : "")
+          << R"(end
+subsection Material
+  subsection Ground substance
+    set mu = )"
+          << mu << R"(
+    set lambda = )"
+          << lambda << R"(
+  end
+  subsection Solid region
+    set mu = )"
+          << mu << R"(
+    set lambda = )"
+          << lambda << R"(
+  end
+  subsection Permeability
+    set p0 = 0.01
+    set p1 = 0.01
+  end
+end
+subsection Newton
+  set Residual tolerance = 1e-12
+  set Absolute residual = 1e-18
+end
+subsection Time
+  set End time = 100000
+  set Initial step = 0.1
+  set Maximum step = 10000
+  set Growth factor = 2
+  set Easy iterations = 10
+end
+subsection Load curves
+  set Curves = ramp: 0 0, 1 1
+end
+subsection Boundary conditions
+  set Displacement = 0 x 0; 2 y 0; 4 z 0
+  set Traction = 1 x )"
+          << T << R"( ramp
+)" << (solid ? "" : "  set Fluid pressure = 1 0; 3 0; 5 0\n")
+          << R"(end
+subsection Output
+  set Probes = c: 1 1 1
+  set Boundary reports = 0
+end
+)";
+      const RunSummary  s    = run_text(prm.str());
+      const std::size_t last = s.probes.rows.size() - 1;
+      const auto [a, b]      = uniaxial_dead_load_stretches(mu, lambda, T);
+      const double ea        = std::abs(1. + s.probes.at(last, "c_ux") - a);
+      const double eb        = std::abs(1. + s.probes.at(last, "c_uy") - b);
+      const double eb_z      = std::abs(1. + s.probes.at(last, "c_uz") - b);
+      const double force     = s.boundaries.at(s.boundaries.rows.size() - 1, "b0_Fx");
+      std::cout << std::setprecision(6) << (solid ? "solid region" : "drained mixture")
+                << ": a = " << a << ", b = " << b << std::setprecision(3) << "; errors " << ea
+                << ", " << eb << ", " << eb_z << "; support force " << std::setprecision(16)
+                << force << " (closed form -" << T << ")" << std::endl;
+      EXPECT_LT(ea, 1e-12);
+      EXPECT_LT(eb, 1e-12);
+      EXPECT_LT(eb_z, 1e-12);
+      EXPECT_NEAR(force, -T, 1e-12); // the supports pull back on the block
+    }
 }
 
 // Requirement: steady permeation through a laterally pre-stretched slab carries the flux of

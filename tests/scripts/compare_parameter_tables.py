@@ -18,6 +18,7 @@ ADDED = {
     "Material/Permeability/Holmes-Mow/k0": "Holmes-Mow permeability law (issue 26)",
     "Material/Permeability/Holmes-Mow/kappa": "Holmes-Mow permeability law (issue 26)",
     "Material/Permeability/Holmes-Mow/M": "Holmes-Mow permeability law (issue 26)",
+    "Boundary conditions/Traction": "dead-load traction, the boundary-condition registry (issue 26)",
 }
 # Selections whose choices a later change extended: the added choices.
 GROWN = {

@@ -241,7 +241,7 @@ namespace thrombosim
                      Scratch                    &sc,
                      dealii::FullMatrix<double> &cell_matrix) const;
 
-    /** One cell's boundary terms: follower pressure, prescribed fluid and solute fluxes. */
+    /** One cell's boundary terms: the face term of each kind with a load on a face. */
     void
     assemble_faces(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
                    const Vector                                                 &state_ghosted,

@@ -9,6 +9,7 @@
  * This header is deliberately light (no deal.II): the application and the tests include it.
  */
 
+#include <thrombosim/assembly/boundary_condition_settings.h>
 #include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
 
 #include <array>
@@ -28,15 +29,6 @@ namespace thrombosim::materials
 
 namespace thrombosim
 {
-  /** One boundary condition entry: boundary id, (component,) value and load curve. */
-  struct BoundaryEntry
-  {
-    unsigned int boundary_id = 0;
-    std::string  component; // displacement only: x, y, z (3D) or r, z (axisymmetric)
-    double       value = 0.;
-    std::string  curve;
-  };
-
   struct ProbePoint
   {
     std::string           name;
@@ -264,15 +256,7 @@ namespace thrombosim
 
     std::string load_curves;
 
-    struct Boundary
-    {
-      std::vector<BoundaryEntry> displacement;
-      std::vector<BoundaryEntry> pressure;
-      std::vector<BoundaryEntry> fluid_pressure;
-      std::vector<BoundaryEntry> fluid_flux;
-      std::vector<BoundaryEntry> concentration; // component = solute name
-      std::vector<BoundaryEntry> solute_flux;   // component = solute name
-    } bc;
+    BoundaryConditionSettings bc; // by kind (assembly/boundary_condition_settings.h)
 
     struct Output
     {
