@@ -29,6 +29,7 @@ add_library(thrombosim_lib
   source/base/interruption.cc
   source/base/text.cc
   source/base/time_stepper.cc
+  source/base/time_loop.cc
   source/materials/microsphere.cc
   source/materials/fibre_family.cc
   source/materials/decoupled_neo_hookean.cc
@@ -45,6 +46,7 @@ add_library(thrombosim_lib
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
+  source/io/checkpoint_policy.cc
   source/io/checkpoint_folders.cc
   source/io/collective.cc
   source/io/fit_parameters.cc
@@ -57,6 +59,7 @@ add_library(thrombosim_lib
   source/io/parameter_reference.cc
   source/io/parameter_visitors.cc
   source/io/reports.cc
+  source/io/run_log.cc
   source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
@@ -110,7 +113,7 @@ function(thrombosim_test name)
 endfunction()
 
 thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
-  tests/unit/test_stages.cc)
+  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE
