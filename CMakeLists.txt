@@ -60,6 +60,7 @@ add_library(thrombosim_lib
   source/io/parameter_visitors.cc
   source/io/reports.cc
   source/io/run_log.cc
+  source/io/solver_parameters.cc
   source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
@@ -74,6 +75,8 @@ add_library(thrombosim_lib
   source/problems/mixture_problem_checkpoint.cc
   source/problems/mixture_problem_diagnostics.cc
   source/problems/mixture_problem_setup.cc
+  source/problems/mixture_problem_steps.cc
+  source/problems/run.cc
   source/problems/material_point.cc
   source/problems/material_point_output.cc
   source/problems/fit.cc

@@ -9,6 +9,7 @@
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/io/checkpoint.h>
+#include <thrombosim/io/checkpoint_policy.h>
 #include <thrombosim/io/collective.h>
 #include <thrombosim/io/parameters.h>
 
@@ -387,8 +388,10 @@ namespace thrombosim
       sync_path(base);
       // Keep the newest Checkpoint/Keep; leftovers of interrupted writes go too.
       const std::vector<std::string> all = list(run_dir);
-      for (std::size_t i = par.checkpoint.keep; i < all.size(); ++i)
-        std::filesystem::remove_all(all[i], ec);
+      const CheckpointPolicy         policy(par.checkpoint);
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (!policy.keeps(i))
+          std::filesystem::remove_all(all[i], ec);
       for (const auto &e : std::filesystem::directory_iterator(base, ec))
         if (e.path().extension() == ".partial" && is_own_checkpoint(e.path()))
           std::filesystem::remove_all(e.path(), ec);

@@ -61,8 +61,7 @@ namespace thrombosim
           const std::vector<std::string> kept =
             restart ? std::vector<std::string>() :
                       Checkpoints<dim>::remove_all_own(par.output.directory);
-          log.open(par.output.directory + "/log.txt", restart ? std::ios::app : std::ios::trunc);
-          if (!log)
+          if (!run_log.open(par.output.directory + "/log.txt", restart))
             throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
                              "/log.txt'");
           if (!kept.empty())
@@ -74,7 +73,7 @@ namespace thrombosim
                                        (kept.size() == 1 ? "y" : "ies") + " of " +
                                        par.output.directory +
                                        "/checkpoints that are not thrombosim checkpoints: " + names;
-              log << what << std::endl;
+              run_log.file() << what << std::endl;
               std::cout << "thrombosim: " << what << std::endl;
             }
         }
@@ -91,26 +90,27 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::write_checkpoint(const TimeStepper &stepper,
+  MixtureProblem<dim>::write_checkpoint(const TimeLoop    &loop,
                                         const std::string &why,
                                         const double       wall_time)
   {
-    position.last_checkpoint = wall_time;
+    checkpoint_policy.written(wall_time);
     if (par.output.directory.empty())
       return;
-    RunState rs;
-    rs.step        = position.step;
-    rs.cuts        = position.cuts;
-    rs.next_stage  = position.next_stage;
-    rs.stage_start = position.stage_start;
-    rs.stepper     = stepper.state();
+    const TimeLoop::State at = loop.state();
+    RunState              rs;
+    rs.step        = at.step;
+    rs.cuts        = at.cuts;
+    rs.next_stage  = at.next_stage;
+    rs.stage_start = at.stage_start;
+    rs.stepper     = at.stepper;
     rs.newton      = newton.scales();
     rs.summary     = summary;
     rs.pvd_records = writer.records();
-    Timer clock;
+    Timer write_timer;
     checkpoints->write(par.output.directory, rs, solution);
-    const double seconds = clock.wall_time();
-    if (log.is_open())
+    const double seconds = write_timer.wall_time();
+    if (run_log.is_open())
       {
         // What it cost: the write's wall time and the newest checkpoint's size on disk (rank
         // 0 writes the log; the sizes of every rank's file are there).
@@ -120,10 +120,10 @@ namespace thrombosim
         if (!all.empty())
           for (const auto &e : std::filesystem::directory_iterator(all.front(), ec))
             bytes += e.file_size(ec);
-        log << "checkpoint after step " << position.step << " at t = " << step_data.time << " ("
-            << why << "; " << std::fixed << std::setprecision(2) << seconds << " s, "
-            << std::setprecision(1) << bytes / 1e6 << " MB)" << std::defaultfloat
-            << std::setprecision(6) << '\n';
+        run_log.file() << "checkpoint after step " << at.step << " at t = " << step_data.time
+                       << " (" << why << "; " << std::fixed << std::setprecision(2) << seconds
+                       << " s, " << std::setprecision(1) << bytes / 1e6 << " MB)"
+                       << std::defaultfloat << std::setprecision(6) << '\n';
       }
   }
 
@@ -131,7 +131,7 @@ namespace thrombosim
 
   template <int dim>
   bool
-  MixtureProblem<dim>::resume(TimeStepper &stepper)
+  MixtureProblem<dim>::resume(TimeLoop &loop)
   {
     RunState                 rs;
     std::vector<std::string> messages;
@@ -144,12 +144,14 @@ namespace thrombosim
                        " holds no checkpoint (no checkpoints/step-* folder)");
     if (!restarted)
       return false;
-    position.step        = rs.step;
-    position.cuts        = rs.cuts;
-    position.next_stage  = rs.next_stage;
-    position.stage_start = rs.stage_start;
-    position.vtu_step    = rs.step;
-    stepper.restore(rs.stepper);
+    TimeLoop::State at;
+    at.step        = rs.step;
+    at.cuts        = rs.cuts;
+    at.next_stage  = rs.next_stage;
+    at.stage_start = rs.stage_start;
+    at.stepper     = rs.stepper;
+    loop.restore(at);
+    vtu_step = rs.step;
     newton.restore(rs.newton);
     // The tables and counters so far; the mesh counts are this run's own.
     summary.steps                   = rs.summary.steps;
@@ -164,7 +166,7 @@ namespace thrombosim
     summary.history_bytes_per_point = rs.summary.history_bytes_per_point;
     writer.restore_records(rs.pvd_records);
     solution_ghosted = solution;
-    set_time(stepper.time());
+    set_time(loop.time());
     return true;
   }
 
@@ -172,18 +174,14 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::checkpoint_after_step(const TimeStepper &stepper,
-                                             const bool         converged,
-                                             const double       wall_time)
+  MixtureProblem<dim>::checkpoint_after_step(const TimeLoop &loop,
+                                             const bool      converged,
+                                             const double    wall_time)
   {
-    const bool root = Utilities::MPI::this_mpi_process(mpi) == 0;
     // Every rank takes the same decision: a signal may reach one rank only, the wall clock is
     // rank 0's.
-    const bool by_steps = converged && par.checkpoint.every_steps > 0 &&
-                          position.step % par.checkpoint.every_steps == 0;
-    const bool by_must = converged && par.checkpoint.must_points && stepper.at_must_point();
-    const bool by_time = root && par.checkpoint.every_seconds > 0. &&
-                         wall_time - position.last_checkpoint >= par.checkpoint.every_seconds;
+    const bool by_time =
+      Utilities::MPI::this_mpi_process(mpi) == 0 && checkpoint_policy.time_due(wall_time);
     const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()), by_time ? 1u : 0u};
     unsigned int       all[2];
     Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
@@ -192,25 +190,28 @@ namespace thrombosim
     if (all[0] != 0)
       {
         const std::string signal = "signal " + std::to_string(all[0]);
-        write_checkpoint(stepper, signal, wall_time);
-        if (position.vtu_step != position.step && par.output.vtu)
-          write_vtu();
-        end_progress();
+        write_checkpoint(loop, signal, wall_time);
+        if (vtu_step != loop.step() && par.output.vtu)
+          write_vtu(loop.step());
+        run_log.end_progress();
         const std::string where = par.output.directory.empty() ?
                                     std::string("no output directory: no checkpoint") :
                                     "checkpoint in " + par.output.directory + "/checkpoints";
         const std::string what  = "stopped by " + signal + " after step " +
-                                 std::to_string(position.step) +
+                                 std::to_string(loop.step()) +
                                  " at t = " + scientific(step_data.time) + " s (" + where + ")";
         log_line(what);
         throw Interrupted(what + "; continue with the same command and --resume");
       }
-    if (!stepper.finished() && (by_steps || by_must || (converged && all[1] != 0)))
-      write_checkpoint(stepper,
-                       by_steps ? "Checkpoint/Every steps" :
-                       by_must  ? "Checkpoint/At must points" :
-                                  "Checkpoint/Every seconds",
-                       wall_time);
+    CheckpointPolicy::Step step;
+    step.step             = loop.step();
+    step.converged        = converged;
+    step.at_must_point    = loop.stepper().at_must_point();
+    step.finished         = loop.stepper().finished();
+    step.time_due         = all[1] != 0;
+    const std::string why = checkpoint_policy.reason(step);
+    if (!why.empty())
+      write_checkpoint(loop, why, wall_time);
   }
 
 

@@ -1,15 +1,18 @@
 /**
  * @file
- * The mixture problem's console and diagnostics (problems/mixture_problem.h): the log and the
- * progress display, the step-count guard and the ETA, and the Jacobian check against finite
- * differences.
+ * The mixture problem's console and diagnostics (problems/mixture_problem.h): the run's first
+ * line and its "done:" and "time:" lines (io/run_log.h writes them), and the Jacobian check
+ * against finite differences.
  */
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/lac/full_matrix.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
+#include <thrombosim/io/solver_parameters.h>
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <algorithm>
@@ -25,117 +28,58 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::log_line(const std::string &s)
+  MixtureProblem<dim>::log_start()
   {
-    if (log.is_open())
-      log << s << '\n' << std::flush;
-    if (quiet || Utilities::MPI::this_mpi_process(mpi) != 0)
-      return;
-    // On a terminal the line replaces the progress display, which is redrawn after it.
-    if (tty)
-      std::cout << "\r\033[K" << s << '\n' << progress_text << std::flush;
-    else
-      std::cout << s << '\n' << std::flush;
+    const unsigned int     n_ranks = Utilities::MPI::n_mpi_processes(mpi);
+    LinearSolver::Settings solver  = linear_solver_settings(par);
+    const auto             method  = LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true);
+    log_line("thrombosim: " + std::string(par.axisymmetric ? "axisymmetric" : "3d") + ", " +
+             std::to_string(summary.n_cells) + " cells, " + std::to_string(summary.n_dofs) +
+             " dofs, volume " + scientific(summary.reference_volume) + " mm^3, " +
+             std::to_string(n_ranks) + " rank(s) x " +
+             std::to_string(MultithreadInfo::n_threads()) + " thread(s), linear solver " +
+             LinearSolver::name(method));
+    // Say so where only what is known against amg kept auto from it.
+    const std::string unsuited = solver.amg_unsuited;
+    solver.amg_unsuited.clear();
+    if (!unsuited.empty() && method != LinearSolver::Settings::Method::amg &&
+        LinearSolver::resolve(solver, summary.n_dofs, n_ranks, true) ==
+          LinearSolver::Settings::Method::amg)
+      log_line("  Linear solver/Type = auto: direct above Amg above too: " + unsuited);
   }
 
 
 
   template <int dim>
   void
-  MixtureProblem<dim>::log_progress(const std::string &s)
+  MixtureProblem<dim>::log_end(const TimeLoop &loop)
   {
-    if (log.is_open())
-      log << s << '\n' << std::flush;
-    if (quiet || Utilities::MPI::this_mpi_process(mpi) != 0)
-      return;
-    if (tty)
-      {
-        progress_text = s;
-        std::cout << "\r\033[K" << s << std::flush;
-      }
-    else
-      std::cout << s << '\n' << std::flush;
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::end_progress()
-  {
-    if (tty && !progress_text.empty() && !quiet && Utilities::MPI::this_mpi_process(mpi) == 0)
-      std::cout << '\n' << std::flush;
-    progress_text.clear();
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::check_step_count(const TimeStepper::Settings &ts) const
-  {
-    // The fewest steps the run can take: every segment at its largest step, every must-point.
-    double n = ts.must_points.size(), covered = 0.;
-    for (const auto &g : ts.segments)
-      {
-        n += (g.end - g.start) / g.max_step;
-        covered += g.end - g.start;
-      }
-    n += std::max(0., ts.end_time - ts.start_time - covered) / ts.max_step;
-    if (n > double(par.time.max_steps))
-      throw InputError("Time/Maximum steps = " + std::to_string(par.time.max_steps) +
-                       ": this run needs at least " + scientific(n) +
-                       " steps (End time, Maximum step, Must points, Stages)");
-  }
-
-
-
-  template <int dim>
-  double
-  MixtureProblem<dim>::remaining_steps(const TimeStepper::Settings &ts, const double dt_next) const
-  {
-    // Steps left if the step grows by the growth factor up to the largest step between the
-    // must-points ahead and restarts from the initial step at each (cuts ignored).
-    const double g         = ts.growth;
-    const auto   steps_for = [&](const double L, const double dt0, const double M) {
-      if (L <= 0.)
-        return 0.;
-      if (g > 1. + 1e-12 && dt0 < M)
-        {
-          const double n_grow  = std::ceil(std::log(M / dt0) / std::log(g));
-          const double covered = dt0 * (std::pow(g, n_grow) - 1.) / (g - 1.);
-          return covered >= L ? std::ceil(std::log(1. + L * (g - 1.) / dt0) / std::log(g)) :
-                                  n_grow + std::ceil((L - covered) / M);
-        }
-      return std::ceil(L / std::max(dt0, 1e-300));
+    summary.steps        = loop.step();
+    summary.wall_seconds = clock.wall_time();
+    run_log.end_progress();
+    RunLog::Totals totals;
+    totals.steps             = loop.step();
+    totals.newton_iterations = summary.newton_iterations;
+    totals.failed_steps      = summary.failed_steps;
+    totals.linear_iterations = linear_solver.total_iterations();
+    totals.amg_setups        = linear_solver.amg_setups();
+    totals.wall_seconds      = summary.wall_seconds;
+    log_line(RunLog::done_line(totals));
+    const auto phase_seconds = phases.get_summary_data(TimerOutput::total_wall_time);
+    const auto seconds_in    = [&](const std::string &phase) {
+      const auto it = phase_seconds.find(phase);
+      return it == phase_seconds.end() ? 0. : it->second;
     };
-    std::vector<double> ahead;
-    for (const double m : ts.must_points)
-      if (m > step_data.time && m < ts.end_time)
-        ahead.push_back(m);
-    for (const auto &seg : ts.segments)
-      for (const double m : {seg.start, seg.end})
-        if (m > step_data.time && m < ts.end_time)
-          ahead.push_back(m);
-    ahead.push_back(ts.end_time);
-    std::sort(ahead.begin(), ahead.end());
-    double steps = 0., from = step_data.time, dt0 = dt_next;
-    for (const double m : ahead)
-      {
-        if (m <= from)
-          continue;
-        double M = ts.max_step;
-        for (const auto &seg : ts.segments)
-          if (from >= seg.start && from < seg.end)
-            M = seg.max_step;
-        steps += steps_for(m - from, std::min(dt0, M), M);
-        from = m;
-        dt0  = ts.reset_at_must_points ? ts.initial_step : M;
-        for (const auto &seg : ts.segments)
-          if (std::abs(m - seg.start) <= 1e-12 * std::max(1., std::abs(m)))
-            dt0 = seg.initial_step;
-      }
-    return std::max(0., steps);
+    summary.assembly_seconds = seconds_in("assembly");
+    summary.solve_seconds    = seconds_in("solve");
+    summary.history_seconds  = seconds_in("history");
+    summary.output_seconds   = seconds_in("output");
+    RunLog::Phases p;
+    p.assembly = summary.assembly_seconds;
+    p.solve    = summary.solve_seconds;
+    p.history  = summary.history_seconds;
+    p.output   = summary.output_seconds;
+    log_line(RunLog::time_line(p, summary.wall_seconds));
   }
 
 

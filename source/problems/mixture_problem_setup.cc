@@ -16,7 +16,7 @@
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/text.h>
-#include <thrombosim/base/time_stepper.h>
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/io/material_parameters.h>
 #include <thrombosim/problems/meshes.h>
 #include <thrombosim/problems/mixture_problem.h>
@@ -99,11 +99,7 @@ namespace thrombosim
   {
     // The time settings are checked here, so that `thrombosim check` refuses what `run` would
     // (the stepper's order of steps, the step-count guard), and before any file is written.
-    {
-      const TimeStepper::Settings ts = run_time_settings(par, curves);
-      const TimeStepper           stepper(ts); // refuses steps out of order
-      check_step_count(ts);
-    }
+    TimeLoop(loop_settings()).check_step_count(); // its stepper refuses steps out of order
     make_mesh<dim>(par, tria);
     check_boundary_ids();
     // mu = 0 is allowed (a fibre-only material at a point, or lambda alone in confined

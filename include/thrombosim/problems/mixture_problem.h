@@ -8,13 +8,16 @@
  * solved by Newton's method with the exact consistent Jacobian. This class wires the parts:
  * the mesh (problems/meshes.h), the spaces (assembly/discretisation.h), the material
  * (physics/mixture_material.h), the boundary conditions and the assembler (assembly/), Newton
- * and the linear solver (solvers/), and the outputs (io/); it owns the state and the time loop.
+ * and the linear solver (solvers/), and the outputs (io/); it owns the state. The time loop
+ * (base/time_loop.h) steps it through the SteppedSystem hooks; what the run says goes through
+ * io/run_log.h, when it checkpoints is io/checkpoint_policy.h's.
  *
  * Axisymmetric runs use dim = 2 with x = r, y = z: every point quantity is a 3x3 tensor whose
  * third index is the hoop direction, F_tt = 1 + u_r / R, and integrals carry 2 pi R.
  */
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
@@ -24,17 +27,19 @@
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/load_curve.h>
-#include <thrombosim/base/time_stepper.h>
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/io/checkpoint.h>
+#include <thrombosim/io/checkpoint_policy.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
+#include <thrombosim/io/run_log.h>
 #include <thrombosim/io/vtu_output.h>
 #include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/solvers/linear_solver.h>
 #include <thrombosim/solvers/newton.h>
 #include <thrombosim/thrombosim.h>
 
-#include <fstream>
+#include <cstddef>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -43,7 +48,7 @@
 namespace thrombosim
 {
   template <int dim>
-  class MixtureProblem final : public NonlinearSystem
+  class MixtureProblem final : public NonlinearSystem, private SteppedSystem
   {
   public:
     MixtureProblem(const Parameters &par, const bool quiet, const std::string &prm_text);
@@ -134,22 +139,18 @@ namespace thrombosim
     std::string                       restart_directory;
     bool                              restart_if_any = false, force_restart = false;
 
-    /** Where the time loop is: what a checkpoint saves besides the state and the tables. */
-    struct LoopPosition
-    {
-      unsigned int step            = 0; // converged steps
-      unsigned int cuts            = 0; // failed attempts in a row
-      unsigned int vtu_step        = 0; // the step of the last VTU output
-      std::size_t  next_stage      = 0;
-      double       stage_start     = 0.;
-      double       last_checkpoint = 0.; // wall time
-    } position;
+    CheckpointPolicy checkpoint_policy{par.checkpoint};
+    unsigned int     vtu_step   = 0; // the step of the last VTU output
+    unsigned int     first_step = 0; // the first step of this process (a restart's later)
+    Vector           saved;          // the state at the start of the step being solved
+    NewtonHistory    newton_history; // ... and its Newton iterations
+    dealii::Timer    clock;          // the time loop's wall time
 
     /** The step being solved: time, dt, the reaction part of the step, loads. */
-    StepData      step_data;
-    std::string   history_report; // memory of the fibre history, after each commit
-    std::ofstream log;
-    RunSummary    summary;
+    StepData    step_data;
+    std::string history_report; // memory of the fibre history, after each commit
+    RunLog      run_log{dealii::Utilities::MPI::this_mpi_process(mpi) == 0 && !quiet};
+    RunSummary  summary;
     /** The run's profile (RunSummary's *_seconds): wall time per phase, never printed. */
     dealii::TimerOutput phases{std::cout,
                                dealii::TimerOutput::never,
@@ -175,40 +176,55 @@ namespace thrombosim
     start_stage(const Parameters::Stage &stage);
     void
     commit_history();
-    /** The VTU of the current state (step position.step). */
+    /** The time loop's stepper, stages and step limit (Time, Stages). */
+    TimeLoop::Settings
+    loop_settings() const;
+    /** The VTU of the current state, as step @p step. */
     void
-    write_vtu();
+    write_vtu(const unsigned int step);
     /** Makes the output folder and opens the log (a restart continues it); collective. */
     void
     open_output_directory(const bool restart);
+    /** The run's first line: mesh, dofs, ranks, threads, the linear solver. */
+    void
+    log_start();
+    /** The "done:" and "time:" lines; the counts and times into the summary. */
+    void
+    log_end(const TimeLoop &loop);
     /** A checkpoint of the converged state (problems/mixture_problem_checkpoint.cc). */
     void
-    write_checkpoint(const TimeStepper &stepper, const std::string &why, const double wall_time);
+    write_checkpoint(const TimeLoop &loop, const std::string &why, const double wall_time);
     /** Restores the newest valid checkpoint of restart_directory; false if there is none. */
     bool
-    resume(TimeStepper &stepper);
+    resume(TimeLoop &loop);
     /**
      * After each attempted step: the checkpoints the Checkpoint section asks for, and at a
      * signal (on any rank) a checkpoint, the VTU and Interrupted.
      */
     void
-    checkpoint_after_step(const TimeStepper &stepper, const bool converged, const double wall_time);
-    /** A line of the log; also on the console (over the progress display on a terminal). */
+    checkpoint_after_step(const TimeLoop &loop, const bool converged, const double wall_time);
+    /** A line of the log; also on the console. */
     void
-    log_line(const std::string &s);
-    /** A step's line: the progress display on a terminal, a console line otherwise. */
+    log_line(const std::string &s)
+    {
+      run_log.line(s);
+    }
+
+    // SteppedSystem (problems/mixture_problem_steps.cc)
     void
-    log_progress(const std::string &s);
+    enter_stage(const std::size_t k) override;
+    unsigned int
+    advance(const unsigned int step, const double t_old, const double dt) override;
     void
-    end_progress();
-    /** Refuses (InputError) a run that needs more than Time/Maximum steps. */
+    accept(const TimeLoop &loop, const unsigned int iterations, const double dt) override;
     void
-    check_step_count(const TimeStepper::Settings &ts) const;
-    /** The estimated number of steps left (the ETA is that times the wall time per step). */
-    double
-    remaining_steps(const TimeStepper::Settings &ts, const double dt_next) const;
-    /** Progress on a terminal (rank 0, not quiet, Output/Progress). */
-    bool        tty = false;
-    std::string progress_text;
+    reject(const TimeLoop     &loop,
+           const double        t_old,
+           const double        dt,
+           const PhysicsError &error) override;
+    std::string
+    give_up(const TimeLoop &loop) override;
+    void
+    after_attempt(const TimeLoop &loop, const bool converged) override;
   };
 } // namespace thrombosim

@@ -1,0 +1,68 @@
+/**
+ * @file
+ * The Linear solver and Newton sections as the solvers' settings (io/solver_parameters.h).
+ */
+
+#include <thrombosim/base/text.h>
+#include <thrombosim/io/solver_parameters.h>
+
+#include <string>
+
+namespace thrombosim
+{
+  namespace
+  {
+    /** The solid regions' K/G from which auto does not choose amg (linear_solver_settings). */
+    constexpr double max_amg_bulk_ratio = 100.;
+  } // namespace
+
+
+
+  LinearSolver::Settings
+  linear_solver_settings(const Parameters &par)
+  {
+    LinearSolver::Settings s;
+    using Method     = LinearSolver::Settings::Method;
+    s.method         = par.solver.type == "iterative" ? Method::iterative :
+                       par.solver.type == "klu"       ? Method::klu :
+                       par.solver.type == "mumps"     ? Method::mumps :
+                       par.solver.type == "amg"       ? Method::amg :
+                       par.solver.type == "direct"    ? Method::direct :
+                                                        Method::automatic;
+    s.tolerance      = par.solver.tolerance;
+    s.max_iterations = par.solver.max_iterations;
+    s.amg_threshold  = par.axisymmetric ? par.solver.amg_above_axisymmetric : par.solver.amg_above;
+    s.amg_reuse      = par.solver.amg_reuse;
+    s.p_multigrid    = par.solver.amg_p_multigrid;
+    if (!par.mesh.solid_regions.empty())
+      {
+        // A nearly incompressible wall: on the default 3D thrombus mesh FGMRES with the
+        // field-split AMG does not converge at K/G = 100 (nor at the paper's 1e4), with
+        // either displacement preconditioner; at K/G = 10 it does (doc/performance.md). So
+        // auto takes the direct solver at every size instead of finding out.
+        const auto  &w         = par.solid_region;
+        const bool   decoupled = w.law == Parameters::SolidRegion::Law::decoupled_neo_hookean;
+        const double G         = decoupled ? w.decoupled.G : w.mu;
+        const double K         = decoupled ? w.decoupled.K : w.lambda + 2. * w.mu / 3.;
+        if (K >= max_amg_bulk_ratio * G)
+          s.amg_unsuited = "the solid region is nearly incompressible (K/G = " + scientific(K / G) +
+                           " >= " + scientific(max_amg_bulk_ratio) +
+                           "), where the field-split AMG does not converge";
+      }
+    return s;
+  }
+
+
+
+  NewtonSolver::Settings
+  newton_settings(const Parameters &par)
+  {
+    NewtonSolver::Settings s;
+    s.max_iterations     = par.newton.max_iterations;
+    s.residual_tolerance = par.newton.residual_tolerance;
+    s.update_tolerance   = par.newton.update_tolerance;
+    s.absolute_residual  = par.newton.absolute_residual;
+    s.line_search        = par.newton.line_search;
+    return s;
+  }
+} // namespace thrombosim

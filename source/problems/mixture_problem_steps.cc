@@ -1,0 +1,167 @@
+/**
+ * @file
+ * The mixture problem as the time loop steps it (problems/mixture_problem.h, the SteppedSystem
+ * hooks of base/time_loop.h): a stage's start, one backward-Euler step solved by Newton, what
+ * a converged step records (tables, fibre history, VTU, the progress line), the return to the
+ * last converged state after a failed one, and what stays when the run cannot go on.
+ */
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <thrombosim/base/exceptions.h>
+#include <thrombosim/base/interruption.h>
+#include <thrombosim/base/text.h>
+#include <thrombosim/problems/mixture_problem.h>
+
+#include <algorithm>
+#include <string>
+
+namespace thrombosim
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::enter_stage(const std::size_t k)
+  {
+    start_stage(par.stages[k]);
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  MixtureProblem<dim>::advance(const unsigned int step, const double t_old, const double dt)
+  {
+    set_step(t_old, t_old + dt, dt);
+    saved               = solution;
+    newton_history      = NewtonHistory();
+    newton_history.time = step_data.time;
+    if (run_log.is_open())
+      run_log.file() << "step " << step << ": t = " << step_data.time << " dt = " << dt << '\n';
+    solution_ghosted = solution;
+    bcs.compute_dirichlet_targets(step_data.time);
+    const unsigned int its =
+      newton.solve(*this, solution, newton_history, run_log.is_open() ? &run_log.file() : nullptr);
+    fault_site("step");
+    return its;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::accept(const TimeLoop &loop, const unsigned int iterations, const double dt)
+  {
+    set_time(loop.time());
+    summary.newton_iterations += iterations;
+    summary.newton.push_back(newton_history);
+    // before the commit: the reactions need the old state
+    {
+      TimerOutput::Scope scope(phases, "output");
+      reports->record(solution, solution_ghosted, step_data);
+    }
+    commit_history();
+    const unsigned int step = loop.step();
+    if (step % par.output.vtu_every == 0 || loop.stepper().at_must_point() ||
+        loop.stepper().finished())
+      write_vtu(step);
+    RunLog::Step line;
+    line.step       = step;
+    line.time       = step_data.time;
+    line.dt         = dt;
+    line.newton     = iterations;
+    line.elapsed    = clock.wall_time();
+    line.steps_left = loop.remaining_steps();
+    line.steps_done = step - first_step;
+    run_log.progress(RunLog::step_line(line));
+    if (!history_report.empty() && run_log.is_open())
+      run_log.file() << "  " << history_report << '\n';
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::reject(const TimeLoop     &loop,
+                              const double        t_old,
+                              const double        dt,
+                              const PhysicsError &error)
+  {
+    ++summary.failed_steps;
+    solution         = saved;
+    solution_ghosted = solution;
+    set_time(t_old);
+    log_line("step failed at t = " + scientific(t_old + dt) + " (dt = " + scientific(dt) +
+             "): " + error.what() + "; cutting the step");
+    if (loop.cuts() == 3)
+      log_line("  3 cuts in a row have not helped: a failure that does not go away with a "
+               "smaller step comes from a load applied at once (ramp it with a load curve, or a "
+               "stage), too few Newton iterations (Newton/Max iterations = " +
+               std::to_string(par.newton.max_iterations) +
+               ") or an inadmissible target (a prescribed state the material cannot take)");
+  }
+
+
+
+  template <int dim>
+  std::string
+  MixtureProblem<dim>::give_up(const TimeLoop &loop)
+  {
+    // The last converged state stays: its checkpoint, and its VTU if not written.
+    write_checkpoint(loop, "the run cannot go on", clock.wall_time());
+    if (vtu_step != loop.step() && par.output.vtu)
+      write_vtu(loop.step());
+    return "the outputs and the checkpoint hold the last converged state";
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::after_attempt(const TimeLoop &loop, const bool converged)
+  {
+    TimerOutput::Scope scope(phases, "output");
+    checkpoint_after_step(loop, converged, clock.wall_time());
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::commit_history()
+  {
+    TimerOutput::Scope             scope(phases, "history");
+    double                         n_points = 0.;
+    const materials::HistoryMemory memory =
+      assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
+    if (!material.fibres())
+      return;
+    const double sums[3] = {double(memory.bytes), double(memory.n_generations), n_points};
+    double       total[3];
+    Utilities::MPI::sum(ArrayView<const double>(sums, 3), mpi, ArrayView<double>(total, 3));
+    summary.max_generations = Utilities::MPI::max(memory.max_generations_per_direction, mpi);
+    summary.history_bytes_per_point = total[0] / std::max(total[2], 1.);
+    history_report = "fibre history: " + scientific(total[1] / std::max(total[2], 1.)) +
+                     " generations and " + scientific(summary.history_bytes_per_point) +
+                     " bytes per point, at most " + std::to_string(summary.max_generations) +
+                     " generations in one direction";
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::write_vtu(const unsigned int step)
+  {
+    TimerOutput::Scope scope(phases, "output");
+    writer.write(step, solution_ghosted, step_data);
+    vtu_step = step;
+  }
+
+
+
+  template class MixtureProblem<2>;
+  template class MixtureProblem<3>;
+} // namespace thrombosim
