@@ -29,6 +29,7 @@ add_library(thrombosim_lib
   source/base/interruption.cc
   source/base/text.cc
   source/base/time_stepper.cc
+  source/base/time_loop.cc
   source/mesh/mesh_types.cc
   source/mesh/types/box.cc
   source/mesh/types/radial.cc
@@ -63,6 +64,7 @@ add_library(thrombosim_lib
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
+  source/io/checkpoint_policy.cc
   source/io/checkpoint_folders.cc
   source/io/collective.cc
   source/io/fit_parameters.cc
@@ -77,6 +79,8 @@ add_library(thrombosim_lib
   source/io/parameter_reference.cc
   source/io/parameter_visitors.cc
   source/io/reports.cc
+  source/io/run_log.cc
+  source/io/solver_parameters.cc
   source/io/stages.cc
   source/io/tables.cc
   source/io/vtu_output.cc
@@ -91,6 +95,8 @@ add_library(thrombosim_lib
   source/problems/mixture_problem_checkpoint.cc
   source/problems/mixture_problem_diagnostics.cc
   source/problems/mixture_problem_setup.cc
+  source/problems/mixture_problem_steps.cc
+  source/problems/run.cc
   source/problems/material_point.cc
   source/problems/material_point_output.cc
   source/problems/fit.cc
@@ -129,7 +135,7 @@ function(thrombosim_test name)
 endfunction()
 
 thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
-  tests/unit/test_stages.cc)
+  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE
