@@ -152,8 +152,8 @@ TEST(MeshRegistry, BoundaryIdTheDummyDoesNotSetIsRefused)
   register_dummies();
   const std::string e =
     input_error(dummy + "subsection Boundary conditions\n  set Displacement = 0 x 0\nend\n");
-  EXPECT_NE(e.find("Boundary conditions/Displacement: the mesh has no boundary id 0 (ids "
-                   "present: 7)"),
+  EXPECT_NE(e.find("Boundary conditions/Displacement: entry '0 x 0': the mesh has no boundary "
+                   "id 0 (ids present: 7)"),
             std::string::npos)
     << e;
   EXPECT_EQ(input_error(dummy + "subsection Boundary conditions\n  set Displacement = 7 x 0; 7 y "
