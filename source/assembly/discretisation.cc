@@ -12,7 +12,6 @@
 #include <deal.II/fe/mapping_q.h>
 
 #include <thrombosim/assembly/discretisation.h>
-#include <thrombosim/io/parameters.h>
 
 namespace thrombosim
 {
@@ -36,15 +35,14 @@ namespace thrombosim
 
   template <int dim>
   void
-  Discretisation<dim>::distribute(const Parameters &par)
+  Discretisation<dim>::distribute(const Spaces &spaces)
   {
     solid_ids =
-      std::set<types::material_id>(par.mesh.solid_regions.begin(), par.mesh.solid_regions.end());
-    wall_space = par.solid_region.formulation == Parameters::SolidRegion::Formulation::three_field ?
-                   assembly::default_dilatation_space(par.fe.degree_u) :
-                   assembly::DilatationSpace::pointwise;
+      std::set<types::material_id>(spaces.solid_regions.begin(), spaces.solid_regions.end());
+    wall_space = spaces.three_field_wall ? assembly::default_dilatation_space(spaces.degree_u) :
+                                           assembly::DilatationSpace::pointwise;
     {
-      const FE_Q<dim> fe_u(par.fe.degree_u), fe_p(par.fe.degree_p), fe_c(par.fe.degree_c);
+      const FE_Q<dim> fe_u(spaces.degree_u), fe_p(spaces.degree_p), fe_c(spaces.degree_c);
       std::vector<const FiniteElement<dim> *> elements       = {&fe_u, &fe_p};
       std::vector<unsigned int>               multiplicities = {dim, 1};
       if (n_solutes > 0)
@@ -66,13 +64,13 @@ namespace thrombosim
         }
       fe.push_back(FESystem<dim>(solid_elements, solid_mult));
     }
-    quadrature.push_back(QGauss<dim>(par.fe.degree_u + 1));
-    face_quadrature.push_back(QGauss<dim - 1>(par.fe.degree_u + 1));
+    quadrature.push_back(QGauss<dim>(spaces.degree_u + 1));
+    face_quadrature.push_back(QGauss<dim - 1>(spaces.degree_u + 1));
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && solid_ids.count(cell->material_id()))
         cell->set_active_fe_index(1);
-    quadrature.push_back(QGauss<dim>(par.fe.degree_u + 1));
-    face_quadrature.push_back(QGauss<dim - 1>(par.fe.degree_u + 1));
+    quadrature.push_back(QGauss<dim>(spaces.degree_u + 1));
+    face_quadrature.push_back(QGauss<dim - 1>(spaces.degree_u + 1));
     mapping.push_back(MappingQ<dim>(1));
 
     dof_handler.distribute_dofs(fe);

@@ -33,6 +33,24 @@ namespace thrombosim
 {
   using namespace dealii;
 
+  namespace
+  {
+    /** The spaces of the Finite element section, the solid regions and the wall's element. */
+    template <int dim>
+    typename Discretisation<dim>::Spaces
+    spaces_of(const Parameters &par)
+    {
+      typename Discretisation<dim>::Spaces s;
+      s.degree_u      = par.fe.degree_u;
+      s.degree_p      = par.fe.degree_p;
+      s.degree_c      = par.fe.degree_c;
+      s.solid_regions = par.mesh.solid_regions;
+      s.three_field_wall =
+        par.solid_region.formulation == Parameters::SolidRegion::Formulation::three_field;
+      return s;
+    }
+  } // namespace
+
   template <int dim>
   void
   MixtureProblem<dim>::check_boundary_ids() const
@@ -92,7 +110,7 @@ namespace thrombosim
                        "(Thrombus/Fibres = false) leaves the mixture's solid without stiffness "
                        "(the displacement problem is singular); give mu or lambda a positive "
                        "value, or evaluate the material at a prescribed F with thrombosim point");
-    disc.distribute(par);
+    disc.distribute(spaces_of<dim>(par));
     {
       // The fields of the unknowns, for a field-split preconditioner.
       FieldLayout layout;

@@ -25,8 +25,6 @@
 
 namespace thrombosim
 {
-  struct Parameters;
-
   template <int dim>
   class Discretisation
   {
@@ -36,9 +34,22 @@ namespace thrombosim
                    const unsigned int                                 n_solutes,
                    dealii::parallel::distributed::Triangulation<dim> &tria);
 
-    /** The spaces of @p par's Finite element section on the mesh; solid cells by material id. */
+    /**
+     * What distribute() builds: the polynomial degrees (Finite element section), the material
+     * ids of the solid-only cells (Mesh/Solid regions) and the wall's element (Material/Solid
+     * region/Formulation). Filled by the caller from the parameters; no defaults here.
+     */
+    struct Spaces
+    {
+      unsigned int              degree_u = 0, degree_p = 0, degree_c = 0;
+      std::vector<unsigned int> solid_regions;
+      /** true: pbar and Jbar matched to degree_u (three-field); false: pointwise. */
+      bool three_field_wall = false;
+    };
+
+    /** The spaces of @p spaces on the mesh; solid cells by material id. */
     void
-    distribute(const Parameters &par);
+    distribute(const Spaces &spaces);
 
     MPI_Comm                                           mpi;
     const bool                                         axisymmetric;
