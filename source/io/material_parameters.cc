@@ -119,17 +119,8 @@ namespace thrombosim
   TimeStepper::Settings
   run_time_settings(const Parameters &p, const LoadCurveRegistry &curves)
   {
-    TimeStepper::Settings ts;
-    ts.start_time           = p.start_time();
-    ts.end_time             = p.time.end_time;
-    ts.initial_step         = p.time.initial_step;
-    ts.min_step             = p.time.min_step;
-    ts.max_step             = p.time.max_step;
-    ts.growth               = p.time.growth;
-    ts.cutback              = p.time.cutback;
-    ts.easy_iterations      = p.time.easy_iterations;
-    ts.must_points          = p.time.must_points;
-    ts.reset_at_must_points = p.time.reset_at_must_points;
+    TimeStepper::Settings ts = p.time; // the Time section's stepper settings
+    ts.start_time            = p.start_time();
     for (const double b : curves.all_breakpoints())
       ts.must_points.push_back(b);
     if (p.thrombus.fibres && p.thrombus.reactions_start > 0.)

@@ -68,32 +68,9 @@ namespace thrombosim::parameters_internal
   void
   declare_time(ParameterHandler &prm)
   {
-    enter(prm, "Time");
-    declare(prm, "End time", "1", Double(0, inf), "End of the simulation [s].");
-    declare(prm, "Initial step", "0.1", Double(0, inf), "First time step [s].");
-    declare(prm, "Minimum step", "1e-6", Double(0, inf), "Smallest step before giving up [s].");
-    declare(prm, "Maximum step", "1", Double(0, inf), "Largest step [s].");
-    declare(prm, "Growth factor", "1.5", Double(1, 10), "Step growth after an easy step.");
-    declare(prm, "Cutback factor", "0.5", Double(0.01, 0.99), "Step reduction after a failure.");
-    declare(prm,
-            "Easy iterations",
-            "4",
-            Integer(0, 100),
-            "A step that converged in at most this many Newton iterations grows.");
-    declare(prm, "Must points", "", Anything(), "Times that are hit exactly [s], comma separated.");
-    declare(prm,
-            "Maximum steps",
-            "1000000",
-            Integer(1),
-            "A run that would need more time steps (at Maximum step, or taken) stops with "
-            "a message: a guard against an End time or a Maximum step off by orders.");
-    declare(prm,
-            "Reset step at must points",
-            "true",
-            Bool(),
-            "After a must-point (load-curve points included) restart from the initial "
-            "step: loads change their rate there.");
-    leave(prm);
+    Parameters::Time defaults;
+    Declarer         declarer(prm);
+    defaults.parameters(declarer);
   }
 
 

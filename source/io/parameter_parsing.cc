@@ -212,17 +212,10 @@ namespace thrombosim
   static void
   parse_time(ParameterHandler &prm, Parameters &p)
   {
+    Reader reader(prm);
+    p.time.parameters(reader);
     prm.enter_subsection("Time");
-    p.time.end_time             = prm.get_double("End time");
-    p.time.initial_step         = prm.get_double("Initial step");
-    p.time.min_step             = prm.get_double("Minimum step");
-    p.time.max_step             = prm.get_double("Maximum step");
-    p.time.growth               = prm.get_double("Growth factor");
-    p.time.cutback              = prm.get_double("Cutback factor");
-    p.time.easy_iterations      = prm.get_integer("Easy iterations");
-    p.time.must_points          = parse_numbers(prm.get("Must points"), "Time/Must points");
-    p.time.reset_at_must_points = prm.get_bool("Reset step at must points");
-    p.time.max_steps            = prm.get_integer("Maximum steps");
+    p.time.must_points = parse_numbers(prm.get("Must points"), "Time/Must points");
     prm.leave_subsection();
   }
 

@@ -349,4 +349,35 @@ namespace thrombosim
               "leaves an older one to restart from).");
     v.leave();
   }
+
+  void
+  Parameters::Time::parameters(ParameterVisitor &v)
+  {
+    v.enter("Time");
+    v.real("End time", end_time, 0., inf, "End of the simulation [s].");
+    v.real("Initial step", initial_step, 0., inf, "First time step [s].");
+    v.real("Minimum step", min_step, 0., inf, "Smallest step before giving up [s].");
+    v.real("Maximum step", max_step, 0., inf, "Largest step [s].");
+    v.real("Growth factor", growth, 1., 10., "Step growth after an easy step.");
+    v.real("Cutback factor", cutback, 0.01, 0.99, "Step reduction after a failure.");
+    v.integer("Easy iterations",
+              easy_iterations,
+              0,
+              100,
+              "A step that converged in at most this many Newton iterations grows.");
+    // A list, empty by default; parse_time() reads it (io/parameter_parsing.cc).
+    std::string list;
+    v.text("Must points", list, "Times that are hit exactly [s], comma separated.");
+    v.integer("Maximum steps",
+              max_steps,
+              1,
+              std::numeric_limits<int>::max(),
+              "A run that would need more time steps (at Maximum step, or taken) stops with "
+              "a message: a guard against an End time or a Maximum step off by orders.");
+    v.boolean("Reset step at must points",
+              reset_at_must_points,
+              "After a must-point (load-curve points included) restart from the initial "
+              "step: loads change their rate there.");
+    v.leave();
+  }
 } // namespace thrombosim

@@ -10,6 +10,7 @@
  */
 
 #include <thrombosim/assembly/boundary_condition_settings.h>
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
 #include <thrombosim/materials/reactive_fibre_parameters.h>
 
@@ -202,18 +203,18 @@ namespace thrombosim
       std::string                output_file = "point.csv";
     } point;
 
-    struct Time
+    /**
+     * The Time section: the adaptive stepper's settings as they are (base/time_stepper.h owns
+     * their defaults; run_time_settings() adds the start time, the must-points of the curves
+     * and the stages' segments) and the guard on the number of steps (base/time_loop.h).
+     */
+    struct Time : TimeStepper::Settings
     {
-      double              end_time        = 1.;
-      double              initial_step    = 0.1;
-      double              min_step        = 1e-6;
-      double              max_step        = 1.;
-      double              growth          = 1.5;
-      double              cutback         = 0.5;
-      unsigned int        easy_iterations = 4;
-      std::vector<double> must_points;
-      bool                reset_at_must_points = true;
-      unsigned long       max_steps            = 0; // a run that needs more is refused
+      unsigned int max_steps = TimeLoop::Settings().max_steps; // a run that needs more is refused
+
+      /** Declares (or reads) the section; the defaults are the initial values above. */
+      void
+      parameters(ParameterVisitor &v);
     } time;
 
     /**
