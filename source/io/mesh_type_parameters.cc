@@ -23,7 +23,9 @@ namespace thrombosim::parameters_internal
         if (!type.help.empty())
           help += " " + type.help;
       }
-    declare(prm, "Type", mesh::mesh_types().front().name, dealii::Patterns::Selection(names), help);
+    // The default is the registry's first type: written there, once (by_owner).
+    declare(
+      prm, "Type", mesh::mesh_types().front().name, dealii::Patterns::Selection(names), help, true);
   }
 
   void

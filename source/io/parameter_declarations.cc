@@ -59,36 +59,11 @@ namespace thrombosim
   {
     enter(prm, "Mesh");
     declare_mesh_type(prm);
-    declare(prm, "Global refinements", "0", Integer(0, 10), "Uniform refinements.");
-    declare(prm,
-            "Check size",
-            "true",
-            Bool(),
-            "Estimate the cells, dofs and memory of the mesh before building it and refuse "
-            "one that would not fit in this machine's memory (false: go on regardless).");
-    declare(prm,
-            "Distortion",
-            "0",
-            Double(0, 0.4),
-            "Random vertex displacement as a fraction of the cell size (tests).");
-    declare(prm,
-            "Region boxes",
-            "",
-            Anything(),
-            "Material ids by box 'id: xmin xmax ymin ymax [zmin zmax]; ...' [mm]: cells whose "
-            "centre lies inside get the id (later boxes win). Gmsh meshes carry their own.");
-    declare(prm,
-            "Solid regions",
-            "",
-            Anything(),
-            "Material ids whose cells are solid only (displacement, no fluid or solutes: a "
-            "vessel wall). Their interface with the mixture is impermeable.");
-    declare(prm,
-            "Interface id",
-            "100",
-            Integer(0, 255),
-            "A boundary id that names the mixture/solid interface in 'Boundary "
-            "conditions/Concentration' (e.g. cells entering from the wall).");
+    {
+      Parameters::Mesh defaults;
+      Declarer         declarer(prm);
+      defaults.shared_parameters(declarer);
+    }
     declare_mesh_type_parameters(prm); // the types' own, Mesh/Vessel last
     leave(prm);
   }

@@ -49,8 +49,8 @@ namespace thrombosim
     p.mesh.generator = read_mesh_type(prm);
     // declared by the radial types (mesh/types/radial.h), read for every type
     p.mesh.outer_radius = prm.get_double("Outer radius");
-    p.mesh.refinements  = prm.get_integer("Global refinements");
-    p.mesh.distortion   = prm.get_double("Distortion");
+    Reader reader(prm);
+    p.mesh.shared_parameters(reader);
     for (const std::string &entry : split(prm.get("Region boxes"), ';'))
       {
         const auto colon = entry.find(':');
@@ -72,8 +72,6 @@ namespace thrombosim
       }
     p.mesh.solid_regions =
       parse_id_list(prm.get("Solid regions"), "Mesh/Solid regions: material id", max_material_id);
-    p.mesh.interface_id = prm.get_integer("Interface id");
-    p.mesh.check_size   = prm.get_bool("Check size");
     prm.leave_subsection();
   }
 

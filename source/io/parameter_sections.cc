@@ -380,4 +380,35 @@ namespace thrombosim
               "step: loads change their rate there.");
     v.leave();
   }
+
+  void
+  Parameters::Mesh::shared_parameters(ParameterVisitor &v)
+  {
+    v.integer("Global refinements", refinements, 0, 10, "Uniform refinements.");
+    v.boolean("Check size",
+              check_size,
+              "Estimate the cells, dofs and memory of the mesh before building it and refuse "
+              "one that would not fit in this machine's memory (false: go on regardless).");
+    v.real("Distortion",
+           distortion,
+           0.,
+           0.4,
+           "Random vertex displacement as a fraction of the cell size (tests).");
+    // Lists, empty by default; parse_mesh() reads them (io/parameter_parsing.cc).
+    std::string list;
+    v.text("Region boxes",
+           list,
+           "Material ids by box 'id: xmin xmax ymin ymax [zmin zmax]; ...' [mm]: cells whose "
+           "centre lies inside get the id (later boxes win). Gmsh meshes carry their own.");
+    v.text("Solid regions",
+           list,
+           "Material ids whose cells are solid only (displacement, no fluid or solutes: a "
+           "vessel wall). Their interface with the mixture is impermeable.");
+    v.integer("Interface id",
+              interface_id,
+              0,
+              255,
+              "A boundary id that names the mixture/solid interface in 'Boundary "
+              "conditions/Concentration' (e.g. cells entering from the wall).");
+  }
 } // namespace thrombosim

@@ -57,8 +57,8 @@ namespace thrombosim
 
     struct Mesh
     {
-      /** Mesh/Type: the name of one of mesh::mesh_types(). */
-      std::string type = "box";
+      /** Mesh/Type: the name of one of mesh::mesh_types() (the default: the registry's first). */
+      std::string type;
       /** That type's mesh with its parameters (mesh/mesh_type.h). */
       std::shared_ptr<const mesh::Generator> generator;
       /**
@@ -79,6 +79,13 @@ namespace thrombosim
       std::vector<RegionBox>    region_boxes;
       std::vector<unsigned int> solid_regions;      // material ids with u only (a vessel wall)
       unsigned int              interface_id = 100; // names the mixture/solid interface
+
+      /**
+       * Declares (or reads) what every type shares, in the current section (Mesh): Global
+       * refinements, Check size, Distortion, Region boxes, Solid regions, Interface id.
+       */
+      void
+      shared_parameters(ParameterVisitor &v);
     } mesh;
 
     /**
