@@ -192,8 +192,9 @@ add_test(NAME parameter_reference COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-docs
 # parameter file can see.
 add_test(NAME parameter_table_by_value COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/compare_parameter_tables.py
   ${CMAKE_SOURCE_DIR}/tests/data/parameters_before_issue26.md $<TARGET_FILE:thrombosim>)
-# A parameter's default is written once, where its owner declares it (issue 26); the sections
-# not yet moved are listed in tests/scripts/default_literal_exceptions.txt, which only shrinks.
+# A parameter's default is written once, where its owner declares it (issue 26); the initial
+# values that equal a default by coincidence are listed in
+# tests/scripts/default_literal_exceptions.txt, which only shrinks.
 add_test(NAME default_literals COMMAND ${CMAKE_SOURCE_DIR}/tests/scripts/check_default_literals.py
   ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thrombosim>)
 # scripts/setup in a copied checkout (a fake one: no packages, no build), and the examples'

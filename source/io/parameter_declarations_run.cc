@@ -28,39 +28,9 @@ namespace thrombosim::parameters_internal
   void
   declare_point(ParameterHandler &prm)
   {
-    enter(prm, "Point");
-    for (const char *axis : {"x", "y", "z"})
-      declare(prm,
-              std::string("Axis ") + axis,
-              std::string(axis) == "z" ? "stress 0" : "stretch 1",
-              Anything(),
-              std::string("Material-point driver, diagonal F: 'stretch VALUE [curve]' prescribes "
-                          "the stretch along ") +
-                axis +
-                " (1 + curve (VALUE - 1)), 'stress VALUE [curve]' the Cauchy normal stress "
-                "[MPa] (traction free: 'stress 0').");
-    declare(prm,
-            "Deformation gradient",
-            "",
-            Anything(),
-            "Material-point driver: the full F (9 values, row-major) reached as I + curve (F - I); "
-            "replaces the Axis entries when given.");
-    declare(prm, "Deformation curve", "", Anything(), "Load curve of the Deformation gradient.");
-    declare(prm,
-            "Plasmin curve",
-            "",
-            Anything(),
-            "Load curve scaling c^pl of the material point (the plasmin solute's initial "
-            "concentration, or Thrombus/Plasmin concentration).");
-    declare(prm, "Fibroblast curve", "", Anything(), "Load curve scaling c^fb, likewise.");
-    declare(prm,
-            "Output file",
-            "point.csv",
-            Anything(),
-            "CSV of the material-point driver: a relative path is in the output directory, an "
-            "absolute one is used as it is; its folder is created. Per-direction tables go "
-            "beside it.");
-    leave(prm);
+    Parameters::PointDriver defaults;
+    Declarer                declarer(prm);
+    defaults.parameters(declarer);
   }
 
 

@@ -176,6 +176,8 @@ namespace thrombosim
   static void
   parse_point(ParameterHandler &prm, Parameters &p)
   {
+    Reader reader(prm);
+    p.point.parameters(reader);
     prm.enter_subsection("Point");
     const char *axes[3] = {"x", "y", "z"};
     for (unsigned int a = 0; a < 3; ++a)
@@ -196,10 +198,6 @@ namespace thrombosim
     if (!p.point.deformation_gradient.empty() && p.point.deformation_gradient.size() != 9)
       throw InputError("Point/Deformation gradient: needs 9 values (row-major), got " +
                        std::to_string(p.point.deformation_gradient.size()));
-    p.point.deformation_curve = trim(prm.get("Deformation curve"));
-    p.point.plasmin_curve     = trim(prm.get("Plasmin curve"));
-    p.point.fibroblast_curve  = trim(prm.get("Fibroblast curve"));
-    p.point.output_file       = trim(prm.get("Output file"));
     if (p.point.output_file.empty())
       throw InputError("Point/Output file: must not be empty");
     prm.leave_subsection();

@@ -351,6 +351,44 @@ namespace thrombosim
   }
 
   void
+  Parameters::PointDriver::parameters(ParameterVisitor &v)
+  {
+    v.enter("Point");
+    const char *axes[3] = {"x", "y", "z"};
+    for (unsigned int a = 0; a < 3; ++a)
+      {
+        // Written from the members; parse_point() reads it back (io/parameter_parsing.cc).
+        std::string entry = mode[a] + " " + parameters_internal::shortest(value[a]) +
+                            (curve[a].empty() ? "" : " " + curve[a]);
+        v.text(std::string("Axis ") + axes[a],
+               entry,
+               std::string("Material-point driver, diagonal F: 'stretch VALUE [curve]' prescribes "
+                           "the stretch along ") +
+                 axes[a] +
+                 " (1 + curve (VALUE - 1)), 'stress VALUE [curve]' the Cauchy normal stress "
+                 "[MPa] (traction free: 'stress 0').");
+      }
+    // A list, empty by default; parse_point() reads it.
+    std::string list;
+    v.text("Deformation gradient",
+           list,
+           "Material-point driver: the full F (9 values, row-major) reached as I + curve (F - I); "
+           "replaces the Axis entries when given.");
+    v.text("Deformation curve", deformation_curve, "Load curve of the Deformation gradient.");
+    v.text("Plasmin curve",
+           plasmin_curve,
+           "Load curve scaling c^pl of the material point (the plasmin solute's initial "
+           "concentration, or Thrombus/Plasmin concentration).");
+    v.text("Fibroblast curve", fibroblast_curve, "Load curve scaling c^fb, likewise.");
+    v.text("Output file",
+           output_file,
+           "CSV of the material-point driver: a relative path is in the output directory, an "
+           "absolute one is used as it is; its folder is created. Per-direction tables go "
+           "beside it.");
+    v.leave();
+  }
+
+  void
   Parameters::Time::parameters(ParameterVisitor &v)
   {
     v.enter("Time");

@@ -22,39 +22,6 @@ namespace thrombosim::parameters_internal
 
   namespace
   {
-    /**
-     * The shortest text that reads back as @p v (0.91, not 0.91000000000000003), whole
-     * numbers written out (1000, not 1e+03).
-     */
-    std::string
-    shortest(const double v)
-    {
-      char buffer[32];
-      if (v == std::floor(v) && std::abs(v) < 1e15)
-        {
-          std::snprintf(buffer, sizeof(buffer), "%.0f", v);
-          return buffer;
-        }
-      for (int digits = 1; digits <= 17; ++digits)
-        {
-          std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
-          if (std::strtod(buffer, nullptr) == v)
-            break;
-        }
-      // The exponent without its padding: 1e-8, not 1e-08.
-      std::string text = buffer;
-      const auto  e    = text.find('e');
-      if (e != std::string::npos)
-        {
-          const std::size_t sign  = e + 1;
-          std::size_t       first = sign + 1;
-          while (first + 1 < text.size() && text[first] == '0')
-            ++first;
-          text = text.substr(0, sign) + (text[sign] == '-' ? "-" : "") + text.substr(first);
-        }
-      return text;
-    }
-
     std::string
     current_section()
     {
@@ -64,6 +31,35 @@ namespace thrombosim::parameters_internal
       return section;
     }
   } // namespace
+
+  std::string
+  shortest(const double v)
+  {
+    char buffer[32];
+    if (v == std::floor(v) && std::abs(v) < 1e15)
+      {
+        std::snprintf(buffer, sizeof(buffer), "%.0f", v);
+        return buffer;
+      }
+    for (int digits = 1; digits <= 17; ++digits)
+      {
+        std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
+        if (std::strtod(buffer, nullptr) == v)
+          break;
+      }
+    // The exponent without its padding: 1e-8, not 1e-08.
+    std::string text = buffer;
+    const auto  e    = text.find('e');
+    if (e != std::string::npos)
+      {
+        const std::size_t sign  = e + 1;
+        std::size_t       first = sign + 1;
+        while (first + 1 < text.size() && text[first] == '0')
+          ++first;
+        text = text.substr(0, sign) + (text[sign] == '-' ? "-" : "") + text.substr(first);
+      }
+    return text;
+  }
 
   void
   Declarer::enter(const std::string &name)

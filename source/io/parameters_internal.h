@@ -35,6 +35,13 @@ namespace thrombosim::parameters_internal
   const unsigned long max_material_id = dealii::numbers::invalid_material_id - 1ul;
 
   /**
+   * The shortest text that reads back as @p v (0.91, not 0.91000000000000003), whole numbers
+   * written out (1000, not 1e+03): how a default is written.
+   */
+  std::string
+  shortest(const double v);
+
+  /**
    * One id: decimal digits only (no sign, point or exponent), at most @p max. InputError
    * naming @p where otherwise.
    */

@@ -208,6 +208,14 @@ namespace thrombosim
       std::string                deformation_curve;
       std::string                plasmin_curve, fibroblast_curve;
       std::string                output_file = "point.csv";
+
+      /**
+       * Declares (or reads) the section; the defaults are the initial values above. Each Axis
+       * entry 'mode value [curve]' is written from mode, value and curve, and parse_parameters()
+       * parses it back, as it does the Deformation gradient's list.
+       */
+      void
+      parameters(ParameterVisitor &v);
     } point;
 
     /**
