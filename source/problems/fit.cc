@@ -78,8 +78,8 @@ namespace thrombosim::fit
   {
     Values v;
     for (unsigned int i = 0; i < n_material_parameters; ++i)
-      v[i] = settings.parameters[i].estimate ? settings.parameters[i].start :
-                                               settings.parameters[i].value;
+      v[i] =
+        settings.material[i].estimate ? settings.material[i].start : settings.material[i].value;
     return v;
   }
 
@@ -89,7 +89,7 @@ namespace thrombosim::fit
   {
     Values v;
     for (unsigned int i = 0; i < n_material_parameters; ++i)
-      v[i] = settings.parameters[i].value;
+      v[i] = settings.material[i].value;
     return v;
   }
 
@@ -227,7 +227,7 @@ namespace thrombosim::fit
         , base(start_values(settings))
       {
         for (const unsigned int i : estimated)
-          scale.push_back(settings.parameters[i].start);
+          scale.push_back(settings.material[i].start);
       }
 
       Values
@@ -316,7 +316,7 @@ namespace thrombosim::fit
               {
                 // x_j - h, x_j + h (forward: x_j, x_j + h), one-sided where a step would
                 // leave the parameter's bounds.
-                const FitParameter &fp = ev.settings.parameters[ev.estimated[j]];
+                const FitParameter &fp = ev.settings.material[ev.estimated[j]];
                 double              a  = ev.settings.central ? x[j] - h : x[j];
                 double              b  = x[j] + h;
                 if (a < fp.lower / ev.scale[j])
@@ -449,7 +449,7 @@ namespace thrombosim::fit
       problem.AddResidualBlock(new SampleCost(ev, k), nullptr, x.data());
     for (std::size_t j = 0; j < n; ++j)
       {
-        const FitParameter &p = settings.parameters[ev.estimated[j]];
+        const FitParameter &p = settings.material[ev.estimated[j]];
         problem.SetParameterLowerBound(x.data(), j, p.lower / ev.scale[j]);
         problem.SetParameterUpperBound(x.data(), j, p.upper / ev.scale[j]);
       }
@@ -523,7 +523,7 @@ namespace thrombosim::fit
 
     for (std::size_t j = 0; j < n; ++j)
       {
-        const FitParameter &p   = settings.parameters[ev.estimated[j]];
+        const FitParameter &p   = settings.material[ev.estimated[j]];
         const double        v   = result.values[ev.estimated[j]];
         const double        tol = 1e-9 * (p.upper - p.lower);
         if (v - p.lower <= tol || p.upper - v <= tol)

@@ -46,7 +46,7 @@ namespace thrombosim::fit
     for (std::size_t j = 0; j < n; ++j)
       {
         const unsigned int  i  = result.estimated[j];
-        const FitParameter &fp = settings.parameters[i];
+        const FitParameter &fp = settings.material[i];
         p << names[i] << "," << csv_number(result.values[i]) << "," << csv_number(result.sigma[j])
           << "," << csv_number(result.sigma[j] / std::abs(result.values[i])) << ","
           << csv_number(std::sqrt(result.unit_covariance[j][j])) << "," << csv_number(fp.lower)

@@ -13,6 +13,11 @@
 #include <string>
 #include <vector>
 
+namespace thrombosim
+{
+  class ParameterVisitor;
+}
+
 namespace thrombosim::fit
 {
   /** A measured uniaxial curve: stretch and force [N] (or nominal stress [MPa]). */
@@ -42,6 +47,14 @@ namespace thrombosim::fit
     {
       return fractions[i] / (fractions[0] + fractions[1] + fractions[2]);
     }
+
+    /**
+     * Declares (or reads) subsection <name> of the current section (Fit), each default the
+     * member's initial value; Fractions (written from fractions) and Synthetic stretches are
+     * lists that read_settings() parses, Data the file name it resolves.
+     */
+    void
+    parameters(ParameterVisitor &v);
   };
 
   /** The material parameters a fit can estimate, in this order. */
@@ -69,14 +82,30 @@ namespace thrombosim::fit
     double      start    = 0.; // start of the estimate
     double      lower    = 0.;
     double      upper    = 0.;
+    std::string unit; // of value, for its help text
+
+    /**
+     * Declares (or reads) subsection <name> of the current section (Fit), each default the
+     * member's initial value; Start is text that read_settings() parses (empty: Value).
+     */
+    void
+    parameters(ParameterVisitor &v);
   };
+
+  /**
+   * The material parameters with their defaults: the model's own values (Table 1: Material's
+   * mu and lambda, Thrombus's Fibrin and Collagen), the bounds of a fit, which are estimated.
+   */
+  std::array<FitParameter, n_material_parameters>
+  default_parameters();
 
   struct Settings
   {
     /** The parameter file (names data files and messages), empty for text input. */
-    std::string                                     file;
-    std::vector<Sample>                             samples;
-    std::array<FitParameter, n_material_parameters> parameters;
+    std::string         file;
+    std::vector<Sample> samples;
+    /** The material parameters, in MaterialParameter order. */
+    std::array<FitParameter, n_material_parameters> material = default_parameters();
     /** Grips of the FE sample: u_z only (frictionless) or u_r = 0 too (clamped). */
     bool clamped = false;
     /**
@@ -106,6 +135,14 @@ namespace thrombosim::fit
     /** Indices of the estimated parameters, in MaterialParameter order. */
     std::vector<unsigned int>
     estimated() const;
+
+    /**
+     * Declares (or reads) the section Fit, with a subsection for each of samples (by name) and
+     * each material parameter; each default the member's initial value. Samples and Overrides
+     * are lists that read_settings() parses.
+     */
+    void
+    parameters(ParameterVisitor &v);
   };
 
   /**
