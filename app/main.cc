@@ -135,7 +135,7 @@ namespace
 
   /**
    * Started without a launcher (mpirun, srun), the program is an MPI singleton, and
-   * OpenMPI 4.1 forks a daemon (orted) for it at every start: 0.4-0.6 s of a `check`. An
+   * OpenMPI 4.1 forks a daemon (orted) for it at every start, a large part of a `check`. An
    * isolated singleton (MCA ess_singleton_isolated) needs none. But isolated singletons all
    * take the same job name, so the ones running at once would share one session folder,
    * TMPDIR/ompi.HOST.UID/jf.0/1/0, and remove it under each other (MPI_Init failed in 1

@@ -139,12 +139,11 @@ namespace thrombosim
       const unsigned int                                n_nodes = map.NumMyElements() / d;
       TrilinosWrappers::PreconditionAMG::AdditionalData data;
       data.elliptic = true;
-      // ML's default threshold, 1e-4, is 40 % faster on the displacements at 70k unknowns but
-      // its Krylov iterations grow with the mesh (+31 % from 10k to 70k unknowns); 0.02
-      // keeps them within 12 % (bench/bench_solvers.py).
+      // Not ML's default threshold, 1e-4: faster per solve on small meshes, but its Krylov
+      // iterations grow with the mesh, and 0.02 keeps them nearly flat (doc/performance.md,
+      // "The scalable solver", Displacements).
       data.aggregation_threshold = 0.02;
-      // Chebyshev, four sweeps (bench/bench_solvers.py: a third fewer Krylov iterations than
-      // two at the same time).
+      // Chebyshev, four sweeps: fewer Krylov iterations than two for the same time (ibid.).
       data.smoother_sweeps       = 4;
       data.higher_order_elements = higher_order;
       // The translations as deal.II gives them (one constant mode per component); the
@@ -180,9 +179,8 @@ namespace thrombosim
       list.set("null space: vectors", m.Values());
       // The dim rows of a node are one node to ML: it aggregates nodes, not single rows
       // (without this it mixed the components of a node across aggregates). MIS, not
-      // uncoupled, aggregation: aggregates may span the ranks. At 103k unknowns (3D
-      // consolidation, one rank) the two took 0.77x the wall time and 0.66x the memory of
-      // row-wise uncoupled aggregation at the same Krylov iterations (doc/performance.md).
+      // uncoupled, aggregation: aggregates may span the ranks. Both save time and memory at
+      // the same Krylov iterations (doc/performance.md, "The scalable solver", Displacements).
       list.set("PDE equations", static_cast<int>(d));
       list.set("aggregation: type", "MIS");
       list.set("cycle applications", cycles);
@@ -292,9 +290,9 @@ namespace thrombosim
       L->A = std::make_unique<Epetra_CrsMatrix>(Copy, *L->map, 0);
       ierr = EpetraExt::MatrixMatrix::Multiply(*L->P, true, AP, false, *L->A);
       AssertThrow(ierr == 0, ExcMessage("vertex level: P^T A P failed"));
-      // Two V-cycles on the vertex problem: with one, its own iterations grow with the mesh
-      // (the u block alone, PCG to 1e-8: 9 / 9 / 11 at 10k / 69k / 0.5M unknowns; with two,
-      // 9 / 9 / 9; doc/performance.md). The vertex problem has an eighth of the unknowns.
+      // Two V-cycles on the vertex problem: with one, the block's iterations grow with the
+      // mesh, with two they stay flat (doc/performance.md, "The scalable solver", the
+      // p-multigrid). The vertex problem has an eighth of the unknowns: the second is cheap.
       initialize_elasticity_amg(
         L->amg, *L->A, *L->map, coarse_points, d, false, 2, L->modes, L->rigid_modes);
 
@@ -435,9 +433,9 @@ namespace thrombosim
             TrilinosWrappers::PreconditionAMG::AdditionalData data;
             data.elliptic              = true;
             data.aggregation_threshold = 1e-4;
-            // Four Chebyshev sweeps, not two: with the displacements' p-multigrid, 16.2 instead
-            // of 18.2 Krylov iterations per solve at 69k unknowns (15.9 at 10k either way), as
-            // few as with the block solved exactly (doc/performance.md).
+            // Four Chebyshev sweeps, not two: with the p-multigrid as few Krylov iterations as
+            // with this small block solved exactly (doc/performance.md, "The scalable solver",
+            // Fluid pressure).
             data.smoother_sweeps = 4;
             b->amg.initialize(*b->matrix, data);
           }

@@ -64,11 +64,11 @@ namespace thrombosim
     /**
      * OpenBLAS (Debian's libopenblas0-pthread, which scripts/setup installs; the alternatives
      * system then puts it behind libblas.so.3 in place of the generic ATLAS) runs MUMPS's dense
-     * fronts about twice as fast as ATLAS, but starts a thread per core. One BLAS thread: a
-     * second sped the solves of 3D consolidation at 69k unknowns up by 1.2x, but on the 3D
-     * thrombus it slowed the threaded assembly by a third (an idle OpenBLAS thread spins for a
-     * while after each solve, on the core an assembly thread needs), and several ranks would
-     * oversubscribe the cores. One thread also keeps the answers independent of the machine.
+     * fronts faster than ATLAS, but starts a thread per core. One BLAS thread: a second speeds
+     * up the direct solves a little but slows the threaded assembly more (an idle OpenBLAS
+     * thread spins for a while after each solve, on the core an assembly thread needs), and
+     * several ranks would oversubscribe the cores (the timings: doc/performance.md, "What
+     * changed", OpenBLAS). One thread also keeps the answers independent of the machine.
      * OPENBLAS_NUM_THREADS, if set, decides instead. Looked up at run time: with another BLAS
      * there is nothing to do.
      */

@@ -45,7 +45,10 @@ namespace thrombosim
         amg,
         iterative
       } method = Method::automatic;
-      /** Where direct turns from KLU to MUMPS (bench/bench_solvers.py: between 500 and 2600). */
+      /**
+       * Where direct turns from KLU to MUMPS: the crossover of bench/bench_solvers.py
+       * (doc/performance.md, "What changed", MUMPS).
+       */
       unsigned int direct_threshold = 2000;
       /**
        * Where automatic turns from MUMPS to amg: the caller sets it per geometry from Linear
