@@ -144,6 +144,9 @@ thrombosim_test(test_regression tests/regression/test_biphasic.cc)
 thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc
   tests/regression/test_boundary_registry.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
+# A permeability law registered from a test: its parameter, range check, flux and Jacobian
+# (issue 26).
+thrombosim_test(test_transport_laws tests/regression/test_transport_law_registry.cc)
 thrombosim_test(test_cli tests/regression/test_cli.cc tests/regression/test_solvers.cc
   tests/regression/test_first_user.cc)
 thrombosim_test(test_point tests/unit/test_point.cc)

@@ -8,7 +8,8 @@
  * once, templated on the number type (TransportLawFor), and its parameters once
  * (parameters()); the laws a parameter file can name are in a registry
  * (permeability_laws(), diffusivity_laws(); source/materials/transport_laws.cc), each law in
- * its own file under source/materials/transport_laws/. The mixture point applies the law
+ * its own file under source/materials/transport_laws/, and add_permeability_law() /
+ * add_diffusivity_law() take one from outside. The mixture point applies the law
  * (and Sacado differentiates it); the outputs report its component along the axis.
  */
 
@@ -162,4 +163,16 @@ namespace thrombosim::materials
   /** The diffusivity laws (Solutes/<name>/Diffusivity law), the default first. */
   const std::vector<TransportLawType> &
   diffusivity_laws();
+
+  /**
+   * Adds @p type to permeability_laws(), after the built-in laws (a law registered from
+   * outside this library, such as a test's; declare the parameters afterwards).
+   * std::logic_error if the name is taken or @p type cannot create a law.
+   */
+  void
+  add_permeability_law(const TransportLawType &type);
+
+  /** The same for diffusivity_laws(). */
+  void
+  add_diffusivity_law(const TransportLawType &type);
 } // namespace thrombosim::materials
