@@ -70,6 +70,12 @@ add_library(thrombosim_lib
   source/io/fit_parameters.cc
   source/io/material_parameters.cc
   source/io/mesh_type_parameters.cc
+  source/io/output_fields.cc
+  source/io/output_fields/fibres.cc
+  source/io/output_fields/fluxes.cc
+  source/io/output_fields/jacobian.cc
+  source/io/output_fields/nodal_values.cc
+  source/io/output_fields/pressure_and_stress.cc
   source/io/output_files.cc
   source/io/parameters.cc
   source/io/parameter_declarations.cc
@@ -142,7 +148,7 @@ target_compile_definitions(test_materials PRIVATE
   THROMBOSIM_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 thrombosim_test(test_regression tests/regression/test_biphasic.cc)
 thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc
-  tests/regression/test_boundary_registry.cc)
+  tests/regression/test_boundary_registry.cc tests/regression/test_output_fields.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)
 thrombosim_test(test_cli tests/regression/test_cli.cc tests/regression/test_solvers.cc
   tests/regression/test_first_user.cc)

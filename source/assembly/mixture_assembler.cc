@@ -121,13 +121,14 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureAssembler<dim>::assemble(const bool                      with_matrix,
-                                  const Vector                   &state,
+  MixtureAssembler<dim>::assemble(const Vector                   &state,
                                   Vector                         &residual,
-                                  const bool                      apply_constraints,
                                   const StepData                 &step,
+                                  const AssemblyOptions          &options,
                                   TrilinosWrappers::SparseMatrix *jacobian)
   {
+    const bool with_matrix = options.with_matrix;
+    Assert(!with_matrix || jacobian != nullptr, ExcInternalError());
     Vector state_ghosted(disc.owned, disc.relevant, disc.mpi);
     state_ghosted = state;
     if (with_matrix)
@@ -169,7 +170,7 @@ namespace thrombosim
           failed = true;
           return;
         }
-      if (apply_constraints)
+      if (options.apply_constraints)
         {
           if (with_matrix)
             bcs.constraints.distribute_local_to_global(
@@ -405,6 +406,10 @@ namespace thrombosim
   {
     materials::HistoryMemory memory;
     n_points = 0.;
+    PointLoop loop;
+    loop.reaction_dt = react_dt;
+    loop.T_a         = T_a;
+    loop.write_trial = true;
     for_each_point(
       ghosted,
       [](const auto &) { return true; },
@@ -422,9 +427,7 @@ namespace thrombosim
           }
       },
       [](const auto &) {},
-      react_dt,
-      T_a,
-      true);
+      loop);
     return memory;
   }
 

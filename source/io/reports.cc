@@ -10,11 +10,12 @@
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/io/collective.h>
+#include <thrombosim/io/output_field.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/reports.h>
 #include <thrombosim/materials/microsphere.h>
-#include <thrombosim/materials/transport_law.h>
+#include <thrombosim/mesh/mesh_type.h>
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,8 @@ namespace thrombosim
     , par(par)
     , mixture_ids(mixture_ids)
     , summary(summary)
+    , probe_context(output_context(dim, disc.axisymmetric, material))
+    , probe_fields(probe_context, output_targets::probes)
   {}
 
 
@@ -46,7 +49,7 @@ namespace thrombosim
   unsigned int
   Reports<dim>::n_per_probe() const
   {
-    return n_basic() + (material.fibres() ? 3 + 2 * materials::n_microsphere_directions : 0);
+    return probe_fields.size() + (material.fibres() ? 2 * materials::n_microsphere_directions : 0);
   }
 
 
@@ -56,12 +59,10 @@ namespace thrombosim
   Reports<dim>::probe_values(const Vector &ghosted) const
   {
     const unsigned int n_comp = disc.n_components;
-    const unsigned int zz     = disc.axisymmetric ? 1 : 2; // the z axis in the 3x3 embedding
     // Probes: the rank owning the cell around the point evaluates; a sum gathers the values.
-    // Per probe: u (dim), p-tilde, J, then per solute c and d_zz; with fibres rho_f, rho_c,
-    // phi_s and the 45 + 45 densities per direction, from the nearest quadrature point.
+    // Per probe: the probe fields of the registry (io/output_field.h), then with fibres the
+    // 45 + 45 densities per direction of the nearest quadrature point.
     constexpr unsigned int n_dir       = materials::n_microsphere_directions;
-    const unsigned int     n_basic     = this->n_basic();
     const unsigned int     n_per_probe = this->n_per_probe();
     std::vector<double>    local(par.output.probes.size() * n_per_probe, 0.);
     std::vector<double>    found(par.output.probes.size(), 0.);
@@ -92,30 +93,19 @@ namespace thrombosim
             probe.solid = disc.is_solid(cp.first);
             // R: the axis is embed_gradient's limit.
             assembler.evaluate_point(v[0], g[0], std::max(x[0], 0.), probe, e);
+            const physics::PointHistory *h =
+              probe.solid ? nullptr : &assembler.point_history(cp.first, loc.nearest_point);
             double *out = &local[k * n_per_probe];
-            for (unsigned int a = 0; a <= dim; ++a)
-              out[a] = v[0][a];
-            out[dim + 1]  = e.J;
-            const auto bb = materials::matrix3(symmetrize(e.F * transpose(e.F)));
-            for (unsigned int s = 0; s < disc.n_solutes; ++s)
+            probe_fields.evaluate(FieldPoint{probe_context, material, v[0], e, h}, out);
+            if (material.fibres() && h != nullptr)
               {
-                const auto &st           = material.transport().solutes[s];
-                out[dim + 2 + 2 * s]     = v[0][dim + 1 + s];
-                out[dim + 2 + 2 * s + 1] = st.diffusivity->component(e.J, e.phi_s, bb, zz);
-              }
-            if (material.fibres() && !disc.is_solid(cp.first))
-              {
-                const auto &st = *assembler.point_history(cp.first, loc.nearest_point).fibres;
+                const auto &st = *h->fibres;
                 const bool  tr = st.trial.valid; // the step's end state
-                double     *fo = out + n_basic;
-                fo[2]          = tr ? st.trial.phi_s : st.old.phi_s;
-                const auto &w  = materials::microsphere_rule().weights;
+                double     *fo = out + probe_fields.size();
                 for (unsigned int b = 0; b < n_dir; ++b)
                   {
-                    fo[3 + b]         = tr ? st.trial.rho_f[b] : st.old.fibrin.rho[b];
-                    fo[3 + n_dir + b] = tr ? st.trial.rho_c[b] : st.old.collagen.rho[b];
-                    fo[0] += w[b] * fo[3 + b];
-                    fo[1] += w[b] * fo[3 + n_dir + b];
+                    fo[b]         = tr ? st.trial.rho_f[b] : st.old.fibrin.rho[b];
+                    fo[n_dir + b] = tr ? st.trial.rho_c[b] : st.old.collagen.rho[b];
                   }
               }
             found[k] = 1.;
@@ -197,7 +187,7 @@ namespace thrombosim
     if (!par.output.boundary_reports.empty())
       {
         Vector full(disc.owned, disc.mpi);
-        assembler.assemble(false, solution, full, false, step, nullptr);
+        assembler.assemble(solution, full, step, AssemblyOptions::unconstrained());
         std::vector<double>                  sums(par.output.boundary_reports.size() * n_comp, 0.);
         std::vector<types::global_dof_index> fdofs;
         for (unsigned int k = 0; k < par.output.boundary_reports.size(); ++k)
@@ -281,12 +271,72 @@ namespace thrombosim
           }
       },
       [](const auto &) {},
-      step.reaction_dt,
-      step.T_a,
-      true);
+      PointLoop::step_end(step));
     Utilities::MPI::sum(amounts, disc.mpi, amounts);
 
     return amounts;
+  }
+
+
+
+  namespace
+  {
+    /** F_zA F_zB F_zC F_zD CC_ABCD, the solid's tangent along the axis z (times J). */
+    double
+    axial_tangent(const Tensor<2, 3> &F, const SymmetricTensor<4, 3> &CC, const unsigned int zz)
+    {
+      double c = 0.;
+      for (unsigned int A = 0; A < 3; ++A)
+        for (unsigned int B = 0; B < 3; ++B)
+          for (unsigned int C = 0; C < 3; ++C)
+            for (unsigned int D = 0; D < 3; ++D)
+              c += F[zz][A] * F[zz][B] * F[zz][C] * F[zz][D] * CC[A][B][C][D];
+      return c;
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  bool
+  Reports<dim>::section_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                             std::vector<Tensor<1, 3>>                            &normals,
+                             bool                                                 &midplane) const
+  {
+    if (disc.is_solid(cell))
+      return false;
+    normals.assign(GeometryInfo<dim>::faces_per_cell, Tensor<1, 3>());
+    bool interface = false;
+    midplane       = false;
+    for (const auto f : cell->face_indices())
+      {
+        const auto face = cell->face(f);
+        if (face->at_boundary())
+          {
+            if (std::abs(face->center()[dim - 1]) < 1e-9 * cell->diameter())
+              midplane = true;
+            continue;
+          }
+        const auto nb = cell->neighbor(f);
+        if (!nb->is_active() || nb->active_fe_index() != 1) // not a solid region
+          continue;
+        // The face's reference unit normal, outward from the cell.
+        Tensor<1, dim> N;
+        if constexpr (dim == 2)
+          {
+            const Tensor<1, 2> t = face->vertex(1) - face->vertex(0);
+            N                    = Tensor<1, 2>({t[1], -t[0]});
+          }
+        else
+          N =
+            cross_product_3d(face->vertex(3) - face->vertex(0), face->vertex(2) - face->vertex(1));
+        if (N * (face->center() - cell->center()) < 0.)
+          N = -N;
+        for (unsigned int d = 0; d < dim; ++d)
+          normals[f][d] = N[d] / N.norm();
+        interface = true;
+      }
+    return interface || midplane;
   }
 
 
@@ -311,42 +361,7 @@ namespace thrombosim
     bool                      midplane = false;
     assembler.for_each_point(
       ghosted,
-      [&](const auto &cell) {
-        if (disc.is_solid(cell))
-          return false;
-        normals.assign(GeometryInfo<dim>::faces_per_cell, Tensor<1, 3>());
-        bool interface = false;
-        midplane       = false;
-        for (const auto f : cell->face_indices())
-          {
-            const auto face = cell->face(f);
-            if (face->at_boundary())
-              {
-                if (std::abs(face->center()[dim - 1]) < 1e-9 * cell->diameter())
-                  midplane = true;
-                continue;
-              }
-            const auto nb = cell->neighbor(f);
-            if (!nb->is_active() || nb->active_fe_index() != 1) // not a solid region
-              continue;
-            // The face's reference unit normal, outward from the cell.
-            Tensor<1, dim> N;
-            if constexpr (dim == 2)
-              {
-                const Tensor<1, 2> t = face->vertex(1) - face->vertex(0);
-                N                    = Tensor<1, 2>({t[1], -t[0]});
-              }
-            else
-              N = cross_product_3d(face->vertex(3) - face->vertex(0),
-                                   face->vertex(2) - face->vertex(1));
-            if (N * (face->center() - cell->center()) < 0.)
-              N = -N;
-            for (unsigned int d = 0; d < dim; ++d)
-              normals[f][d] = N[d] / N.norm();
-            interface = true;
-          }
-        return interface || midplane;
-      },
+      [&](const auto &cell) { return section_cell(cell, normals, midplane); },
       [&](const auto        &cell,
           const auto        &fv,
           const unsigned int q,
@@ -356,12 +371,7 @@ namespace thrombosim
         const Tensor<2, 3> F = e.F;
         if (midplane)
           {
-            double c = 0.;
-            for (unsigned int A = 0; A < 3; ++A)
-              for (unsigned int B = 0; B < 3; ++B)
-                for (unsigned int C = 0; C < 3; ++C)
-                  for (unsigned int D = 0; D < 3; ++D)
-                    c += F[zz][A] * F[zz][B] * F[zz][C] * F[zz][D] * e.CC[A][B][C][D];
+            const double c  = axial_tangent(F, e.CC, zz);
             const double dv = e.J * fv.JxW(q) * disc.weight(fv.quadrature_point(q));
             modulus += c / e.J * dv;
             volume += dv;
@@ -390,9 +400,7 @@ namespace thrombosim
           }
       },
       [](const auto &) {},
-      step.reaction_dt,
-      step.T_a,
-      true);
+      PointLoop::step_end(step));
     max_shear  = Utilities::MPI::max(max_shear, disc.mpi);
     max_normal = Utilities::MPI::max(max_normal, disc.mpi);
     modulus    = Utilities::MPI::sum(modulus, disc.mpi);
@@ -408,7 +416,7 @@ namespace thrombosim
         v.push_back(any ? max_shear : none);
         v.push_back(any ? max_normal : none);
       }
-    if (par.mesh.type == "vessel")
+    if (par.mesh.generator && par.mesh.generator->midplane_section())
       v.push_back(volume > 0. ? modulus / volume : none);
     return v;
   }
@@ -418,26 +426,11 @@ namespace thrombosim
   void
   Reports<dim>::set_up_tables()
   {
-    constexpr unsigned int         n_dir = materials::n_microsphere_directions;
-    const std::vector<std::string> cn    = disc.axisymmetric ?
-                                             std::vector<std::string>{"ur", "uz"} :
-                                             std::vector<std::string>{"ux", "uy", "uz"};
+    constexpr unsigned int n_dir = materials::n_microsphere_directions;
     summary.probes.columns.push_back("time");
     for (const auto &pp : par.output.probes)
-      {
-        for (const auto &c : cn)
-          summary.probes.columns.push_back(pp.name + "_" + c);
-        summary.probes.columns.push_back(pp.name + "_p");
-        summary.probes.columns.push_back(pp.name + "_J");
-        for (const auto &sol : par.solutes.list)
-          {
-            summary.probes.columns.push_back(pp.name + "_" + sol.name);
-            summary.probes.columns.push_back(pp.name + "_" + sol.name + "_dzz");
-          }
-        if (material.fibres())
-          for (const char *c : {"_rho_f", "_rho_c", "_phi_s"})
-            summary.probes.columns.push_back(pp.name + c);
-      }
+      for (const std::string &c : probe_fields.names())
+        summary.probes.columns.push_back(pp.name + "_" + c);
     if (material.fibres())
       for (const auto &pp : par.output.probes)
         for (const char *family : {"fibrin", "collagen"})
@@ -476,7 +469,7 @@ namespace thrombosim
     if (!par.mesh.solid_regions.empty())
       for (const char *c : {"interface_max_shear", "interface_max_normal"})
         summary.amounts.columns.push_back(c);
-    if (par.mesh.type == "vessel")
+    if (par.mesh.generator && par.mesh.generator->midplane_section())
       summary.amounts.columns.push_back("axial_modulus_midplane");
   }
 
@@ -487,7 +480,7 @@ namespace thrombosim
   Reports<dim>::record(const Vector &solution, const Vector &ghosted, const StepData &step)
   {
     constexpr unsigned int    n_dir       = materials::n_microsphere_directions;
-    const unsigned int        n_basic     = this->n_basic();
+    const unsigned int        n_fields    = probe_fields.size();
     const unsigned int        n_per_probe = this->n_per_probe();
     const std::vector<double> local       = probe_values(ghosted);
     const std::vector<double> bvals       = boundary_values(solution, step);
@@ -500,14 +493,12 @@ namespace thrombosim
     for (unsigned int k = 0; k < par.output.probes.size(); ++k)
       {
         const double *pv = &local[k * n_per_probe];
-        row.insert(row.end(), pv, pv + n_basic + (material.fibres() ? 3 : 0));
+        row.insert(row.end(), pv, pv + n_fields);
         if (material.fibres())
           for (unsigned int f = 0; f < 2; ++f)
             {
               std::vector<double> drow{step.time};
-              drow.insert(drow.end(),
-                          pv + n_basic + 3 + f * n_dir,
-                          pv + n_basic + 3 + (f + 1) * n_dir);
+              drow.insert(drow.end(), pv + n_fields + f * n_dir, pv + n_fields + (f + 1) * n_dir);
               summary.direction_tables[2 * k + f].second.rows.push_back(drow);
             }
       }

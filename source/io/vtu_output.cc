@@ -12,13 +12,12 @@
 
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/io/collective.h>
+#include <thrombosim/io/output_field.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/io/vtu_output.h>
-#include <thrombosim/materials/microsphere.h>
-#include <thrombosim/materials/transport_law.h>
 
-#include <cmath>
+#include <algorithm>
 #include <sstream>
 #include <tuple>
 
@@ -45,29 +44,17 @@ namespace thrombosim
                                      const StepData                      &step_data,
                                      std::vector<std::string>            &names)
   {
-    const physics::PointLayout &L = material.layout();
-
-    // Cell averages of the quadrature-point quantities: J, p, Cauchy stress, fluid flux, and
-    // per solute its flux and d_zz.
-    const unsigned int             n_sig = 6;
-    const std::vector<std::string> sig_names =
-      disc.axisymmetric ?
-        std::vector<std::string>{
-          "sigma_rr", "sigma_zz", "sigma_tt", "sigma_rz", "sigma_zt", "sigma_rt"} :
-        std::vector<std::string>{
-          "sigma_xx", "sigma_yy", "sigma_zz", "sigma_xy", "sigma_yz", "sigma_xz"};
-    const unsigned int sig_i[6] = {0, 1, 2, 0, 1, 0}, sig_j[6] = {0, 1, 2, 1, 2, 2};
-    const unsigned int zz      = disc.axisymmetric ? 1 : 2;
-    const unsigned int n_cells = disc.tria.n_active_cells();
-    // J, p, sigma (6), w (dim), per solute: j (dim), d_zz; then region.
-    const unsigned int n_base = 2 + n_sig + dim;
-    // With fibres: rho_f, rho_c, phi_s and the mass-weighted mean stretch of each family's
-    // fibres relative to their natural state, before the region.
-    const unsigned int                 n_fib0 = n_base + disc.n_solutes * (dim + 1);
-    const unsigned int                 n_fib  = material.fibres() ? 5 : 0;
-    std::vector<dealii::Vector<float>> cellv(n_fib0 + n_fib + 1, dealii::Vector<float>(n_cells));
+    // Per cell the mean sum_q f JxW_q / sum_q JxW_q of every cell field of the registry
+    // (io/output_field.h), then the region.
+    const OutputContext                context = output_context(dim, disc.axisymmetric, material);
+    const OutputFieldSet               fields(context, output_targets::cells);
+    const unsigned int                 n_cells = disc.tria.n_active_cells();
+    std::vector<dealii::Vector<float>> cellv(fields.size() + 1, dealii::Vector<float>(n_cells));
     double                             vol = 0.;
-    std::vector<double>                acc(cellv.size(), 0.);
+    std::vector<double>                acc(fields.size(), 0.), f(fields.size());
+    PointLoop                          loop;
+    loop.T_a         = step_data.T_a;
+    loop.wall_stress = true; // the wall's stress from its three-field kernel
     assembler.for_each_point(
       ghosted,
       [](const auto &) { return true; },
@@ -79,62 +66,9 @@ namespace thrombosim
           const physics::PointHistory    &h) {
         const double w = fv.JxW(q);
         vol += w;
-        if (n_fib > 0 && h.fibres)
-          {
-            const auto                 &old  = h.fibres->old;
-            const auto                 &rule = materials::microsphere_rule();
-            const SymmetricTensor<2, 3> C    = symmetrize(transpose(e.F) * e.F);
-            const double                lp2  = material.fibres()->parameters().collagen.lambda_p *
-                               material.fibres()->parameters().collagen.lambda_p;
-            double m[2] = {0., 0.}, ml[2] = {0., 0.};
-            for (unsigned int b = 0; b < rule.size(); ++b)
-              {
-                const double IV = C * rule.M[b];
-                const double wb = rule.weights[b];
-                for (const auto &g : old.fibrin.generations[b])
-                  {
-                    m[0] += wb * g.mass;
-                    ml[0] += wb * g.mass * std::sqrt(IV / g.IV);
-                  }
-                for (const auto &g : old.collagen.generations[b])
-                  {
-                    m[1] += wb * g.mass;
-                    ml[1] += wb * g.mass * std::sqrt(lp2 * IV / g.IV);
-                  }
-              }
-            acc[n_fib0] += old.fibrin.total_density(rule) * w;
-            acc[n_fib0 + 1] += old.collagen.total_density(rule) * w;
-            acc[n_fib0 + 2] += old.phi_s * w;
-            acc[n_fib0 + 3] += (m[0] > 0. ? ml[0] / m[0] : 1.) * w;
-            acc[n_fib0 + 4] += (m[1] > 0. ? ml[1] / m[1] : lp2 > 0. ? std::sqrt(lp2) : 1.) * w;
-          }
-        const Tensor<2, 3> sigma   = e.cauchy(L);
-        double             p_total = v[dim];
-        for (unsigned int k = 0; k < disc.n_solutes; ++k)
-          p_total += material.transport().R_theta_Phi * v[dim + 1 + k];
-        acc[0] += e.J * w;
-        acc[1] += p_total * w;
-        for (unsigned int k = 0; k < n_sig; ++k)
-          acc[2 + k] += sigma[sig_i[k]][sig_j[k]] * w;
-        // Spatial fluxes from the referential ones: w = J^-1 F W, j = J^-1 F J_i.
-        Tensor<1, 3> W;
-        for (unsigned int a = 0; a < 3; ++a)
-          W[a] = e.out[L.W + a];
-        const Tensor<1, 3> wflux = (1. / e.J) * (e.F * W);
-        for (unsigned int d = 0; d < dim; ++d)
-          acc[2 + n_sig + d] += wflux[d] * w;
-        const auto bb = materials::matrix3(symmetrize(e.F * transpose(e.F)));
-        for (unsigned int k = 0; k < disc.n_solutes; ++k)
-          {
-            Tensor<1, 3> Jk;
-            for (unsigned int a = 0; a < 3; ++a)
-              Jk[a] = e.out[L.solute_flux(k) + a];
-            const Tensor<1, 3> jk = (1. / e.J) * (e.F * Jk);
-            for (unsigned int d = 0; d < dim; ++d)
-              acc[n_base + k * (dim + 1) + d] += jk[d] * w;
-            const materials::TransportLaw &dk = *material.transport().solutes[k].diffusivity;
-            acc[n_base + k * (dim + 1) + dim] += dk.component(e.J, e.phi_s, bb, zz) * w;
-          }
+        fields.evaluate(FieldPoint{context, material, v, e, &h}, f.data());
+        for (unsigned int k = 0; k < f.size(); ++k)
+          acc[k] += f[k] * w;
       },
       [&](const auto &cell) {
         for (unsigned int k = 0; k + 1 < cellv.size(); ++k)
@@ -143,35 +77,15 @@ namespace thrombosim
         vol                                     = 0.;
         std::fill(acc.begin(), acc.end(), 0.);
       },
-      0.,
-      step_data.T_a,
-      false,
-      true); // the wall's stress from its three-field kernel
+      loop);
 
     names.assign(dim, "u");
     names.push_back("p_tilde");
     for (const auto &sol : par.solutes.list)
       names.push_back(sol.name);
-    const std::vector<std::string> axes       = disc.axisymmetric ?
-                                                  std::vector<std::string>{"r", "z"} :
-                                                  std::vector<std::string>{"x", "y", "z"};
-    std::vector<std::string>       cell_names = {"J", "p"};
-    for (unsigned int k = 0; k < n_sig; ++k)
-      cell_names.push_back(sig_names[k]);
-    for (unsigned int d = 0; d < dim; ++d)
-      cell_names.push_back("w_" + axes[d]);
-    for (unsigned int k = 0; k < disc.n_solutes; ++k)
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-          cell_names.push_back("j_" + par.solutes.list[k].name + "_" + axes[d]);
-        cell_names.push_back("d_" + par.solutes.list[k].name + "_zz");
-      }
-    if (n_fib > 0)
-      for (const char *c : {"rho_f", "rho_c", "phi_s", "fibrin_stretch", "collagen_stretch"})
-        cell_names.push_back(c);
-    cell_names.push_back("region");
-    cell_names.push_back("rank");
-    names.insert(names.end(), cell_names.begin(), cell_names.end());
+    names.insert(names.end(), fields.names().begin(), fields.names().end());
+    names.push_back("region");
+    names.push_back("rank");
     return cellv;
   }
 

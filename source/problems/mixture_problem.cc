@@ -119,7 +119,9 @@ namespace thrombosim
   MixtureProblem<dim>::assemble(const bool with_matrix, const Vector &state, Vector &rhs)
   {
     TimerOutput::Scope clock(phases, "assembly");
-    assembler.assemble(with_matrix, state, rhs, true, step_data, &jacobian);
+    AssemblyOptions    options;
+    options.with_matrix = with_matrix;
+    assembler.assemble(state, rhs, step_data, options, &jacobian);
   }
 
 

@@ -133,10 +133,10 @@ namespace thrombosim
         Vector       s(solution);
         s[j] += h;
         s.compress(VectorOperation::insert);
-        assembler.assemble(false, s, rp, false, step_data, nullptr);
+        assembler.assemble(s, rp, step_data, AssemblyOptions::unconstrained());
         s[j] -= 2 * h;
         s.compress(VectorOperation::insert);
-        assembler.assemble(false, s, rm, false, step_data, nullptr);
+        assembler.assemble(s, rm, step_data, AssemblyOptions::unconstrained());
         // rhs = -R
         for (unsigned int i = 0; i < n; ++i)
           KFD(i, j) = -(rp[i] - rm[i]) / (2 * h);

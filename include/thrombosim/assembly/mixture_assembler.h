@@ -51,6 +51,48 @@ namespace thrombosim
     FaceLoads loads;
   };
 
+  /** What MixtureAssembler::assemble computes. */
+  struct AssemblyOptions
+  {
+    /** Also the Jacobian dR/dstate (into the matrix given). */
+    bool with_matrix = false;
+    /** Distributed with the current constraints; false: the plain sums (boundary reports). */
+    bool apply_constraints = true;
+
+    /** The residual's plain sums, without constraints (boundary reports, diagnostics). */
+    static AssemblyOptions
+    unconstrained()
+    {
+      AssemblyOptions options;
+      options.apply_constraints = false;
+      return options;
+    }
+  };
+
+  /** How MixtureAssembler::for_each_point evaluates the points of the converged state. */
+  struct PointLoop
+  {
+    /** The fibres react over this time [s] (0: the stored history as it is). */
+    double reaction_dt = 0.;
+    /** The active tension [MPa]. */
+    double T_a = 0.;
+    /** The fibres leave their end-of-step values in the trial block. */
+    bool write_trial = false;
+    /** Wall points carry the three-field kernel's stress (the output); else it is not run. */
+    bool wall_stress = false;
+
+    /** The step's end: the fibres react over its reaction part, into the trial block. */
+    static PointLoop
+    step_end(const StepData &step)
+    {
+      PointLoop loop;
+      loop.reaction_dt = step.reaction_dt;
+      loop.T_a         = step.T_a;
+      loop.write_trial = true;
+      return loop;
+    }
+  };
+
   template <int dim>
   class MixtureAssembler
   {
@@ -66,36 +108,31 @@ namespace thrombosim
     setup_history(const std::vector<double> &initial_concentrations);
 
     /**
-     * residual = -R(state) (and jacobian = dR/dstate), distributed with the current
-     * constraints if @p apply_constraints, else the plain sums (boundary reports).
-     * Throws PhysicsError on every rank if any point is inadmissible.
+     * residual = -R(state) (and, with @p options.with_matrix, jacobian = dR/dstate),
+     * distributed with the current constraints if @p options.apply_constraints, else the
+     * plain sums (boundary reports). Throws PhysicsError on every rank if any point is
+     * inadmissible.
      */
     void
-    assemble(const bool                              with_matrix,
-             const Vector                           &state,
+    assemble(const Vector                           &state,
              Vector                                 &residual,
-             const bool                              apply_constraints,
              const StepData                         &step,
-             dealii::TrilinosWrappers::SparseMatrix *jacobian);
+             const AssemblyOptions                  &options,
+             dealii::TrilinosWrappers::SparseMatrix *jacobian = nullptr);
 
     /**
      * Evaluates the converged state @p ghosted at every quadrature point of the locally owned
      * cells that @p select accepts and calls point(cell, fv, q, values, e, history) there,
-     * then cell_done(cell) after each cell. The fibres react over @p react_dt (0: the stored
-     * history as it is) and, if @p write_trial, leave their end-of-step values in the trial
-     * block. With @p wall_stress, wall points carry the three-field kernel's stress (the
-     * output); otherwise the kernel is not run.
+     * then cell_done(cell) after each cell, the points evaluated as @p loop says (the
+     * reaction step, the active tension, the trial block, the wall's stress).
      */
     template <typename Select, typename Point, typename CellDone>
     void
-    for_each_point(const Vector   &ghosted,
-                   const Select   &select,
-                   const Point    &point,
-                   const CellDone &cell_done,
-                   const double    react_dt,
-                   const double    T_a,
-                   const bool      write_trial,
-                   const bool      wall_stress = false);
+    for_each_point(const Vector    &ghosted,
+                   const Select    &select,
+                   const Point     &point,
+                   const CellDone  &cell_done,
+                   const PointLoop &loop);
 
     /** True if @p cell is assembled by the wall kernel (a solid cell of the decoupled law). */
     bool
@@ -271,14 +308,11 @@ namespace thrombosim
   template <int dim>
   template <typename Select, typename Point, typename CellDone>
   void
-  MixtureAssembler<dim>::for_each_point(const Vector   &ghosted,
-                                        const Select   &select,
-                                        const Point    &point,
-                                        const CellDone &cell_done,
-                                        const double    react_dt,
-                                        const double    T_a,
-                                        const bool      write_trial,
-                                        const bool      wall_stress)
+  MixtureAssembler<dim>::for_each_point(const Vector    &ghosted,
+                                        const Select    &select,
+                                        const Point     &point,
+                                        const CellDone  &cell_done,
+                                        const PointLoop &loop)
   {
     Scratch                                          &sc           = serial_scratch();
     dealii::hp::FEValues<dim>                        &hp_fe_values = sc.cell_values;
@@ -296,16 +330,16 @@ namespace thrombosim
           fv.get_function_gradients(ghosted, grads);
           const auto hist = history.get_data(cell);
           // The wall kernel's stress only where it is read (the output).
-          const bool wall = wall_stress && is_wall(cell);
+          const bool wall = loop.wall_stress && is_wall(cell);
           if (wall)
             evaluate_wall_cell(cell, fv, ghosted, false, sc.wall);
           for (unsigned int q = 0; q < nq; ++q)
             {
               physics::PointRequest request;
               request.history     = hist[q].get();
-              request.reaction_dt = react_dt;
-              request.T_a         = T_a;
-              request.write_trial = write_trial;
+              request.reaction_dt = loop.reaction_dt;
+              request.T_a         = loop.T_a;
+              request.write_trial = loop.write_trial;
               request.solid       = disc.is_solid(cell);
               evaluate_point(vals[q], grads[q], fv.quadrature_point(q)[0], request, e);
               if (wall)

@@ -3,12 +3,14 @@
 /**
  * @file
  * The per-step tables of a run, read from the converged state (never owning it): probes.csv
- * (the fields, J and per solute c and d_zz at named points; with fibres rho_f, rho_c, phi_s
- * and the 45 + 45 densities per direction), boundaries.csv (reaction forces and outflows from
- * the unconstrained residual) and amounts.csv (fluid volume, solute amounts, with fibres the
- * mixture and solid volumes and the fibre masses; with solid regions the largest interface
- * tractions; on a vessel mesh the mid-plane axial modulus). Each is written whole and
- * atomically at its first step, then grows by a whole row per step.
+ * (at named points the probe fields of the registry, io/output_field.h: u, p-tilde, J, per
+ * solute c and d_zz, with fibres rho_f, rho_c, phi_s), with fibres per probe the 45 + 45
+ * densities per direction (probe_NAME_fibrin.csv, _collagen.csv), boundaries.csv (reaction forces
+ * and outflows from the unconstrained residual) and amounts.csv (fluid volume, solute amounts, with
+ * fibres the mixture and solid volumes and the fibre masses; with solid regions the largest
+ * interface tractions; on a mesh type with a mid-plane section, mesh::Generator::midplane_section,
+ * the mid-plane axial modulus). Each is written whole and atomically at its first step, then grows
+ * by a whole row per step.
  */
 
 #include <deal.II/base/types.h>
@@ -16,6 +18,7 @@
 
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/io/output_field.h>
 #include <thrombosim/io/output_files.h>
 #include <thrombosim/physics/mixture_material.h>
 #include <thrombosim/thrombosim.h>
@@ -56,6 +59,9 @@ namespace thrombosim
     const Parameters                             &par;
     const std::vector<dealii::types::material_id> mixture_ids;
     RunSummary                                   &summary;
+    /** The probe fields of the registry (io/output_field.h) in this run. */
+    const OutputContext  probe_context;
+    const OutputFieldSet probe_fields;
 
     /** Where a probe lies on this rank, found once (the mesh is fixed during a run). */
     struct ProbeLocation
@@ -70,14 +76,12 @@ namespace thrombosim
     const ProbeLocation &
     locate_probe(const unsigned int k, const dealii::Point<dim> &x) const;
 
-    /** The values at each probe, n_per_probe() per probe. */
+    /**
+     * The values at each probe, n_per_probe() per probe: the probe fields' components, then
+     * with fibres the fibrin and the collagen density of each direction (their own tables).
+     */
     std::vector<double>
     probe_values(const Vector &ghosted) const;
-    unsigned int
-    n_basic() const
-    {
-      return dim + 2 + 2 * disc.n_solutes;
-    }
     unsigned int
     n_per_probe() const;
 
@@ -96,6 +100,16 @@ namespace thrombosim
      */
     std::vector<double>
     interface_and_section(const Vector &ghosted, const StepData &step);
+
+    /**
+     * Whether mixture cell @p cell takes part in interface_and_section: @p normals the unit
+     * reference normal of each face on a solid region (zero elsewhere), @p midplane whether
+     * a face lies on z = 0.
+     */
+    bool
+    section_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                 std::vector<dealii::Tensor<1, 3>>                            &normals,
+                 bool                                                         &midplane) const;
 
     void
     set_up_tables();

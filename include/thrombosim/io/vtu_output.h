@@ -5,8 +5,9 @@
  * The time series for ParaView: per output step one .vtu piece per rank, a .pvtu record and
  * the solution.pvd collection, each written atomically. Every field is point data at the
  * vertices of each cell (one patch per cell): the nodal fields u, p-tilde and each solute,
- * and the cell averages of J, p, the Cauchy stress, the fluxes, d_zz of each solute and,
- * with fibres, rho_f, rho_c, phi_s and the mean fibre stretches; the region and the rank.
+ * the cell averages of the cell fields of the registry (io/output_field.h: J, p, the Cauchy
+ * stress, the fluxes, d_zz of each solute and, with fibres, rho_f, rho_c, phi_s and the mean
+ * fibre stretches), the region and the rank.
  */
 
 #include <deal.II/lac/trilinos_vector.h>
@@ -58,7 +59,10 @@ namespace thrombosim
     const Parameters                           &par;
     std::vector<std::pair<double, std::string>> pvd_records;
 
-    /** Per cell the averages of the quadrature-point quantities, and their names. */
+    /**
+     * Per cell the averages of the cell fields (io/output_field.h) and the region; @p names:
+     * the nodal fields', the cell fields', region and rank.
+     */
     std::vector<dealii::Vector<float>>
     cell_averages(const dealii::TrilinosWrappers::MPI::Vector &ghosted,
                   const StepData                              &step_data,

@@ -74,6 +74,16 @@ namespace thrombosim::mesh
     virtual void
     build(dealii::Triangulation<3> &coarse) const = 0;
 
+    /**
+     * True if the mesh has a thrombus section at the mid-plane z = 0 whose axial tangent
+     * modulus amounts.csv reports (axial_modulus_midplane, io/reports.h).
+     */
+    virtual bool
+    midplane_section() const
+    {
+      return false;
+    }
+
     /** The manifolds of the mesh @p tria to be refined (a copy of the coarse one). */
     virtual void
     attach_manifolds(dealii::Triangulation<2> &tria) const = 0;

@@ -66,6 +66,13 @@ namespace thrombosim::mesh
                4. * g.n_radial_thrombus * g.n_radial_wall * axes;
       }
 
+      /** The thrombus is centred on z = 0, the symmetry plane of the half length modelled. */
+      bool
+      midplane_section() const override
+      {
+        return true;
+      }
+
       std::set<unsigned int>
       boundary_ids(const unsigned int dim) const override
       {
