@@ -48,6 +48,8 @@ add_library(thrombosim_lib
   source/materials/transport_laws/holmes_mow.cc
   source/physics/mixture_material.cc
   source/assembly/discretisation.cc
+  source/assembly/discretisation_tools.cc
+  source/assembly/initial_state.cc
   source/assembly/boundary_conditions.cc
   source/assembly/boundary_condition_registry.cc
   source/assembly/boundary_conditions/displacement.cc
@@ -61,6 +63,8 @@ add_library(thrombosim_lib
   source/assembly/mixture_assembler_matrix.cc
   source/assembly/wall_cell.cc
   source/solvers/block_preconditioner.cc
+  source/solvers/field_layout.cc
+  source/solvers/jacobian_check.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
@@ -80,6 +84,7 @@ add_library(thrombosim_lib
   source/io/parameter_visitors.cc
   source/io/reports.cc
   source/io/run_log.cc
+  source/io/run_folder.cc
   source/io/solver_parameters.cc
   source/io/stages.cc
   source/io/tables.cc
@@ -97,6 +102,7 @@ add_library(thrombosim_lib
   source/problems/mixture_problem_setup.cc
   source/problems/mixture_problem_steps.cc
   source/problems/run.cc
+  source/problems/run_checks.cc
   source/problems/material_point.cc
   source/problems/material_point_output.cc
   source/problems/fit.cc
@@ -153,7 +159,7 @@ thrombosim_test(test_sensitivity tests/regression/test_sensitivity.cc)
 thrombosim_test(test_occlusive tests/regression/test_occlusive.cc)
 # The venous wall: its law, its three-field cell kernel, the tube closed form (issue 11).
 thrombosim_test(test_wall tests/unit/test_wall.cc tests/unit/test_wall_cell.cc
-  tests/unit/test_vessel_mesh.cc tests/unit/test_mesh_types.cc)
+  tests/unit/test_vessel_mesh.cc tests/unit/test_mesh_types.cc tests/unit/test_discretisation.cc)
 # The wall in the FE problem: closed-form tube, locking, Jacobian, Newton (issue 11).
 thrombosim_test(test_wall_fe tests/regression/test_wall_fe.cc)
 

@@ -3,11 +3,15 @@
  * The adapters from a run's parameters to its components (io/material_parameters.h).
  */
 
+#include <thrombosim/assembly/boundary_conditions.h>
+#include <thrombosim/assembly/initial_state.h>
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
 #include <thrombosim/io/material_parameters.h>
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 namespace thrombosim
 {
@@ -147,5 +151,62 @@ namespace thrombosim
         ts.segments.push_back(g);
       }
     return ts;
+  }
+
+
+  void
+  read_load_curves(const Parameters &p, LoadCurveRegistry &curves)
+  {
+    try
+      {
+        curves.parse(p.load_curves);
+      }
+    catch (const InputError &e)
+      {
+        throw InputError(std::string("Load curves/Curves: ") + e.what());
+      }
+    add_stage_curves(p, curves);
+  }
+
+
+
+  void
+  check_active_stress_curve(const Parameters &p, const LoadCurveRegistry &curves)
+  {
+    if (!curves.has(p.thrombus.active_stress_curve))
+      throw InputError("Thrombus/Active stress curve: '" + p.thrombus.active_stress_curve +
+                       "' is not defined in 'Load curves/Curves'");
+  }
+
+
+
+  BoundaryContext
+  boundary_context(const Parameters &p)
+  {
+    BoundaryContext c;
+    for (const auto &sol : p.solutes.list)
+      c.solutes.push_back({sol.name, sol.held_fixed, sol.initial});
+    c.interface_id = p.mesh.interface_id;
+    c.axis_scale   = p.mesh.outer_radius;
+    return c;
+  }
+
+
+
+  std::vector<SoluteStart>
+  solute_starts(const Parameters &p)
+  {
+    std::vector<SoluteStart> starts;
+    for (const Parameters::Solute &sol : p.solutes.list)
+      {
+        SoluteStart s;
+        s.initial           = sol.initial;
+        s.initial_by_region = sol.initial_by_region;
+        for (const Parameters::Stage &st : p.stages)
+          for (const std::string &name : st.set_solutes)
+            s.set_by_stage = s.set_by_stage || name == sol.name;
+        starts.push_back(s);
+      }
+    return starts;
   }
 } // namespace thrombosim

@@ -11,37 +11,21 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <thrombosim/assembly/discretisation_tools.h>
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/base/time_loop.h>
 #include <thrombosim/io/material_parameters.h>
+#include <thrombosim/io/run_folder.h>
 #include <thrombosim/io/solver_parameters.h>
 #include <thrombosim/problems/mixture_problem.h>
 
-#include <algorithm>
-#include <cmath>
 #include <unistd.h>
 
 namespace thrombosim
 {
   using namespace dealii;
-
-  namespace
-  {
-    BoundaryContext
-    boundary_context(const Parameters &par)
-    {
-      BoundaryContext c;
-      for (const auto &sol : par.solutes.list)
-        c.solutes.push_back({sol.name, sol.held_fixed, sol.initial});
-      c.interface_id = par.mesh.interface_id;
-      c.axis_scale   = par.mesh.outer_radius;
-      return c;
-    }
-  } // namespace
-
-
 
   template <int dim>
   MixtureProblem<dim>::MixtureProblem(const Parameters  &par_in,
@@ -64,19 +48,9 @@ namespace thrombosim
     names = {"u", "p"};
     for (const auto &sol : par.solutes.list)
       names.push_back(sol.name);
-    try
-      {
-        curves.parse(par.load_curves);
-      }
-    catch (const InputError &e)
-      {
-        throw InputError(std::string("Load curves/Curves: ") + e.what());
-      }
-    add_stage_curves(par, curves);
+    read_load_curves(par, curves);
     bcs.check_curves_and_components();
-    if (!curves.has(par.thrombus.active_stress_curve))
-      throw InputError("Thrombus/Active stress curve: '" + par.thrombus.active_stress_curve +
-                       "' is not defined in 'Load curves/Curves'");
+    check_active_stress_curve(par, curves);
   }
 
 
@@ -153,18 +127,7 @@ namespace thrombosim
                                    const bool           skip_constrained,
                                    std::vector<double> &norms) const
   {
-    std::vector<double> local(disc.n_fields, 0.);
-    norms.assign(disc.n_fields, 0.);
-    unsigned int k = 0;
-    for (const auto i : disc.owned)
-      {
-        const unsigned int f = disc.field_of_owned[k++];
-        if (skip_constrained && bcs.constraints.is_constrained(i))
-          continue;
-        local[f] += v[i] * v[i];
-      }
-    for (unsigned int f = 0; f < disc.n_fields; ++f)
-      norms[f] = std::sqrt(Utilities::MPI::sum(local[f], mpi));
+    thrombosim::field_norms(disc, v, skip_constrained ? &bcs.constraints : nullptr, norms);
   }
 
 
@@ -200,7 +163,9 @@ namespace thrombosim
     run_log.set_terminal(par.output.progress && isatty(STDOUT_FILENO));
     install_signal_handlers();
     const bool restart = !restart_directory.empty();
-    open_output_directory(restart);
+    if (!par.output.directory.empty())
+      open_run_folder(
+        mpi, par.output.directory, prm_text, restart, run_log, &Checkpoints<dim>::remove_all_own);
     log_start();
 
     TimeLoop loop(loop_settings());

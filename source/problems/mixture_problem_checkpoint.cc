@@ -1,9 +1,9 @@
 /**
  * @file
- * The mixture problem's durable side (problems/mixture_problem.h, doc/running.md): the run's
- * output folder, the checkpoints the time loop writes (Checkpoint section, must-points, a
- * signal, a run that cannot go on) and the restart from them. The files themselves are
- * io/checkpoint.h's.
+ * The mixture problem's durable side (problems/mixture_problem.h, doc/running.md): the
+ * checkpoints the time loop writes (Checkpoint section, must-points, a signal, a run that
+ * cannot go on) and the restart from them. The files themselves are io/checkpoint.h's, the
+ * output folder io/run_folder.h's.
  */
 
 #include <deal.II/base/mpi.h>
@@ -13,13 +13,11 @@
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/checkpoint.h>
-#include <thrombosim/io/output_files.h>
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <iomanip>
-#include <iostream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -37,53 +35,6 @@ namespace thrombosim
     restart_directory = directory;
     restart_if_any    = if_any;
     force_restart     = force;
-  }
-
-
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::open_output_directory(const bool restart)
-  {
-    if (par.output.directory.empty())
-      return;
-    // Rank 0 makes the folder; every rank learns whether it could, so that a failure ends all
-    // of them with the same message (and none waits in a barrier).
-    std::string failure;
-    if (Utilities::MPI::this_mpi_process(mpi) == 0)
-      try
-        {
-          make_directory(par.output.directory);
-          write_atomically(par.output.directory + "/parameters.prm", prm_text);
-          // A restart continues the log; a new run starts it, and the checkpoints of an
-          // earlier run in the folder would only mislead a later --resume. Only this
-          // program's own checkpoints go; anything else in checkpoints/ stays.
-          const std::vector<std::string> kept =
-            restart ? std::vector<std::string>() :
-                      Checkpoints<dim>::remove_all_own(par.output.directory);
-          if (!run_log.open(par.output.directory + "/log.txt", restart))
-            throw InputError("Output/Directory (or -o): cannot write '" + par.output.directory +
-                             "/log.txt'");
-          if (!kept.empty())
-            {
-              std::string names;
-              for (const auto &k : kept)
-                names += (names.empty() ? "" : ", ") + k;
-              const std::string what = "kept " + std::to_string(kept.size()) + " entr" +
-                                       (kept.size() == 1 ? "y" : "ies") + " of " +
-                                       par.output.directory +
-                                       "/checkpoints that are not thrombosim checkpoints: " + names;
-              run_log.file() << what << std::endl;
-              std::cout << "thrombosim: " << what << std::endl;
-            }
-        }
-      catch (const std::exception &e)
-        {
-          failure = e.what();
-        }
-    failure = Utilities::MPI::broadcast(mpi, failure, 0);
-    if (!failure.empty())
-      throw InputError(failure);
   }
 
 

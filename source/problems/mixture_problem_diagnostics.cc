@@ -2,7 +2,7 @@
  * @file
  * The mixture problem's console and diagnostics (problems/mixture_problem.h): the run's first
  * line and its "done:" and "time:" lines (io/run_log.h writes them), and the Jacobian check
- * against finite differences.
+ * against finite differences (the blocks compared by solvers/jacobian_check.h).
  */
 
 #include <deal.II/base/mpi.h>
@@ -14,13 +14,12 @@
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/solver_parameters.h>
 #include <thrombosim/problems/mixture_problem.h>
+#include <thrombosim/solvers/jacobian_check.h>
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <random>
-#include <sstream>
-#include <vector>
+#include <string>
 
 namespace thrombosim
 {
@@ -141,47 +140,7 @@ namespace thrombosim
         for (unsigned int i = 0; i < n; ++i)
           KFD(i, j) = -(rp[i] - rm[i]) / (2 * h);
       }
-    // Per field-pair block, so that a small block (the dt-scaled flow terms) is held to the
-    // same relative standard as the stiffness. Each block is measured against the larger of
-    // its analytic and its finite-difference norm, so that a coupling left out of the assembly
-    // (a block zero analytically, not by differences) has error 1. The differences' round-off
-    // is about eps |R| / h = 1e-10 of the row field's largest entry (measured: 4e-11, the
-    // smallest block of the tests, 1.6e-3 of its row, agrees to 2.5e-8 of itself), so a block
-    // is measured against at least 1e-3 of its row's largest entry: there round-off is 1e-7
-    // of the norm, and a block that should be there is seen down to 1e-9 of its row (1e-6 of
-    // 1e-3).
-    const double       floor    = 1e-3;
-    const unsigned int n_fields = disc.n_fields;
-    using Blocks                = std::vector<std::vector<double>>;
-    Blocks kmax(n_fields, std::vector<double>(n_fields, 0.)), fdmax = kmax, err = kmax;
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int j = 0; j < n; ++j)
-        {
-          const unsigned int a = disc.field_of_owned[i], b = disc.field_of_owned[j];
-          kmax[a][b]  = std::max(kmax[a][b], std::abs(K(i, j)));
-          fdmax[a][b] = std::max(fdmax[a][b], std::abs(KFD(i, j)));
-          err[a][b]   = std::max(err[a][b], std::abs(K(i, j) - KFD(i, j)));
-        }
-    double             worst = 0.;
-    std::ostringstream table;
-    for (unsigned int a = 0; a < n_fields; ++a)
-      {
-        double row = 0.;
-        for (unsigned int b = 0; b < n_fields; ++b)
-          row = std::max({row, kmax[a][b], fdmax[a][b]});
-        for (unsigned int b = 0; b < n_fields; ++b)
-          {
-            const double norm = std::max({kmax[a][b], fdmax[a][b], floor * row});
-            const double e    = norm > 0. ? err[a][b] / norm : 0.;
-            worst             = std::max(worst, e);
-            table << "  " << names[a] << "-" << names[b] << ": max|K| " << scientific(kmax[a][b])
-                  << ", max|K_FD| " << scientific(fdmax[a][b]) << ", error " << scientific(e)
-                  << "\n";
-          }
-      }
-    if (report != nullptr)
-      *report = table.str();
-    return worst;
+    return jacobian_block_error(K, KFD, disc.field_of_owned, names, report);
   }
 
   template class MixtureProblem<2>;

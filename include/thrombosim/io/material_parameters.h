@@ -3,7 +3,8 @@
 /**
  * @file
  * The adapters from a run's parameters to the components that take them: the composed
- * material, the reactive fibres of the thrombus and the time steps. The finite-element
+ * material, the reactive fibres of the thrombus, the time steps, the load curves, the
+ * boundary conditions' context and how each solute starts. The finite-element
  * problem and the material-point driver both build theirs here, so that they evaluate the
  * same material and take the same steps.
  */
@@ -13,9 +14,13 @@
 #include <thrombosim/materials/reactive_fibres.h>
 #include <thrombosim/physics/mixture_material.h>
 
+#include <vector>
+
 namespace thrombosim
 {
   class LoadCurveRegistry;
+  struct BoundaryContext;
+  struct SoluteStart;
 
   /** Thrombus/Fibrin, Thrombus/Collagen and Material/Solid volume fraction of @p p. */
   materials::ReactiveFibreParameters
@@ -41,6 +46,28 @@ namespace thrombosim
   /** Adds the load curves the stages define (ramps and switches) to @p curves. */
   void
   add_stage_curves(const Parameters &p, LoadCurveRegistry &curves);
+
+  /**
+   * The load curves of a run into @p curves: Load curves/Curves (an InputError names the
+   * parameter), then the stages' (add_stage_curves()).
+   */
+  void
+  read_load_curves(const Parameters &p, LoadCurveRegistry &curves);
+
+  /** Throws InputError if Thrombus/Active stress curve is not one of @p curves. */
+  void
+  check_active_stress_curve(const Parameters &p, const LoadCurveRegistry &curves);
+
+  /** What the boundary conditions take besides their entries (assembly/boundary_conditions.h). */
+  BoundaryContext
+  boundary_context(const Parameters &p);
+
+  /**
+   * How each solute of Solutes starts (assembly/initial_state.h): its initial and region
+   * concentrations, and whether a stage of Stages/List sets it.
+   */
+  std::vector<SoluteStart>
+  solute_starts(const Parameters &p);
 
   /**
    * The part of the step t_old -> t_new in which the reactions act: the stages marked

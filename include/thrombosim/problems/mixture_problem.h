@@ -10,7 +10,8 @@
  * (physics/mixture_material.h), the boundary conditions and the assembler (assembly/), Newton
  * and the linear solver (solvers/), and the outputs (io/); it owns the state. The time loop
  * (base/time_loop.h) steps it through the SteppedSystem hooks; what the run says goes through
- * io/run_log.h, when it checkpoints is io/checkpoint_policy.h's.
+ * io/run_log.h (in the folder of io/run_folder.h), when it checkpoints is
+ * io/checkpoint_policy.h's.
  *
  * Axisymmetric runs use dim = 2 with x = r, y = z: every point quantity is a 3x3 tensor whose
  * third index is the hoop direction, F_tt = 1 + u_r / R, and integrals carry 2 pi R.
@@ -162,15 +163,6 @@ namespace thrombosim
     /** The step t_old -> t_new of size dt (as the stepper gave it) as the assembly sees it. */
     void
     set_step(const double t_old, const double t_new, const double dt);
-    void
-    check_boundary_ids() const;
-    void
-    set_initial_state();
-    /** Solute @p k is set by a stage (0 before it). */
-    bool
-    set_by_stage(const unsigned int k) const;
-    double
-    initial_concentration(const unsigned int k) const;
     /** The actions of a stage at its start (solutes it sets). */
     void
     start_stage(const Parameters::Stage &stage);
@@ -182,9 +174,6 @@ namespace thrombosim
     /** The VTU of the current state, as step @p step. */
     void
     write_vtu(const unsigned int step);
-    /** Makes the output folder and opens the log (a restart continues it); collective. */
-    void
-    open_output_directory(const bool restart);
     /** The run's first line: mesh, dofs, ranks, threads, the linear solver. */
     void
     log_start();
