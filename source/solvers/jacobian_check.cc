@@ -28,7 +28,6 @@ namespace thrombosim
     // is measured against at least 1e-3 of its row's largest entry: there round-off is 1e-7
     // of the norm, and a block that should be there is seen down to 1e-9 of its row (1e-6 of
     // 1e-3).
-    const double       floor    = 1e-3;
     const unsigned int n        = K.m();
     const unsigned int n_fields = names.size();
     using Blocks                = std::vector<std::vector<double>>;
@@ -50,7 +49,7 @@ namespace thrombosim
           row = std::max({row, kmax[a][b], fdmax[a][b]});
         for (unsigned int b = 0; b < n_fields; ++b)
           {
-            const double norm = std::max({kmax[a][b], fdmax[a][b], floor * row});
+            const double norm = std::max({kmax[a][b], fdmax[a][b], 1e-3 * row});
             const double e    = norm > 0. ? err[a][b] / norm : 0.;
             worst             = std::max(worst, e);
             table << "  " << names[a] << "-" << names[b] << ": max|K| " << scientific(kmax[a][b])
