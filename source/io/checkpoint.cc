@@ -72,7 +72,7 @@ namespace thrombosim
   void
   serialize(Archive &ar, thrombosim::RunState &s, const unsigned int)
   {
-    ar &s.step &s.cuts &s.next_stage &s.stage_start &s.stepper &s.newton;
+    ar &s.loop.step &s.loop.cuts &s.loop.next_stage &s.loop.stage_start &s.loop.stepper &s.newton;
     ar &s.summary.steps &s.summary.failed_steps &s.summary.newton_iterations;
     ar &s.summary.probes &s.summary.boundaries &s.summary.amounts &s.summary.newton;
     ar &s.summary.direction_tables &s.summary.max_generations &s.summary.history_bytes_per_point;
@@ -333,7 +333,7 @@ namespace thrombosim
   Checkpoints<dim>::write(const std::string &run_dir, const RunState &state, const Vector &solution)
   {
     const std::string  base    = run_dir + "/checkpoints";
-    const std::string  final   = base + "/" + step_name(state.step);
+    const std::string  final   = base + "/" + step_name(state.loop.step);
     const std::string  partial = final + ".partial";
     const unsigned int rank    = Utilities::MPI::this_mpi_process(disc.mpi);
     write_collectively(disc.mpi, true, [&]() {
@@ -514,8 +514,8 @@ namespace thrombosim
                       }
                   }
             messages.push_back("restarting from checkpoint " + folder + " (step " +
-                               std::to_string(state.step) +
-                               ", t = " + std::to_string(state.stepper.t) + " s)");
+                               std::to_string(state.loop.step) +
+                               ", t = " + std::to_string(state.loop.stepper.t) + " s)");
             return true;
           }
       }

@@ -82,6 +82,38 @@ namespace thrombosim
 
 
   template <int dim>
+  std::uintmax_t
+  Checkpoints<dim>::newest_bytes(const std::string &run_dir)
+  {
+    std::uintmax_t  bytes = 0;
+    std::error_code ec;
+    const auto      all = list(run_dir);
+    if (!all.empty())
+      for (const auto &e : std::filesystem::directory_iterator(all.front(), ec))
+        bytes += e.file_size(ec);
+    return bytes;
+  }
+
+
+
+  void
+  RunState::restore_summary(RunSummary &to) const
+  {
+    to.steps                   = summary.steps;
+    to.failed_steps            = summary.failed_steps;
+    to.newton_iterations       = summary.newton_iterations;
+    to.probes                  = summary.probes;
+    to.boundaries              = summary.boundaries;
+    to.amounts                 = summary.amounts;
+    to.newton                  = summary.newton;
+    to.direction_tables        = summary.direction_tables;
+    to.max_generations         = summary.max_generations;
+    to.history_bytes_per_point = summary.history_bytes_per_point;
+  }
+
+
+
+  template <int dim>
   std::vector<std::string>
   Checkpoints<dim>::remove_all_own(const std::string &run_dir)
   {

@@ -16,10 +16,8 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <cstdint>
-#include <filesystem>
 #include <iomanip>
 #include <string>
-#include <system_error>
 #include <vector>
 
 namespace thrombosim
@@ -48,13 +46,8 @@ namespace thrombosim
     checkpoint_policy.written(wall_time);
     if (par.output.directory.empty())
       return;
-    const TimeLoop::State at = loop.state();
-    RunState              rs;
-    rs.step        = at.step;
-    rs.cuts        = at.cuts;
-    rs.next_stage  = at.next_stage;
-    rs.stage_start = at.stage_start;
-    rs.stepper     = at.stepper;
+    RunState rs;
+    rs.loop        = loop.state();
     rs.newton      = newton.scales();
     rs.summary     = summary;
     rs.pvd_records = writer.records();
@@ -65,13 +58,8 @@ namespace thrombosim
       {
         // What it cost: the write's wall time and the newest checkpoint's size on disk (rank
         // 0 writes the log; the sizes of every rank's file are there).
-        std::uintmax_t  bytes = 0;
-        std::error_code ec;
-        const auto      all = Checkpoints<dim>::list(par.output.directory);
-        if (!all.empty())
-          for (const auto &e : std::filesystem::directory_iterator(all.front(), ec))
-            bytes += e.file_size(ec);
-        run_log.file() << "checkpoint after step " << at.step << " at t = " << step_data.time
+        const std::uintmax_t bytes = Checkpoints<dim>::newest_bytes(par.output.directory);
+        run_log.file() << "checkpoint after step " << rs.loop.step << " at t = " << step_data.time
                        << " (" << why << "; " << std::fixed << std::setprecision(2) << seconds
                        << " s, " << std::setprecision(1) << bytes / 1e6 << " MB)"
                        << std::defaultfloat << std::setprecision(6) << '\n';
@@ -95,26 +83,10 @@ namespace thrombosim
                        " holds no checkpoint (no checkpoints/step-* folder)");
     if (!restarted)
       return false;
-    TimeLoop::State at;
-    at.step        = rs.step;
-    at.cuts        = rs.cuts;
-    at.next_stage  = rs.next_stage;
-    at.stage_start = rs.stage_start;
-    at.stepper     = rs.stepper;
-    loop.restore(at);
-    vtu_step = rs.step;
+    loop.restore(rs.loop);
+    vtu_step = rs.loop.step;
     newton.restore(rs.newton);
-    // The tables and counters so far; the mesh counts are this run's own.
-    summary.steps                   = rs.summary.steps;
-    summary.failed_steps            = rs.summary.failed_steps;
-    summary.newton_iterations       = rs.summary.newton_iterations;
-    summary.probes                  = rs.summary.probes;
-    summary.boundaries              = rs.summary.boundaries;
-    summary.amounts                 = rs.summary.amounts;
-    summary.newton                  = rs.summary.newton;
-    summary.direction_tables        = rs.summary.direction_tables;
-    summary.max_generations         = rs.summary.max_generations;
-    summary.history_bytes_per_point = rs.summary.history_bytes_per_point;
+    rs.restore_summary(summary); // the tables and counters so far; the mesh counts this run's
     writer.restore_records(rs.pvd_records);
     solution_ghosted = solution;
     set_time(loop.time());

@@ -25,10 +25,12 @@
 
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/solvers/newton.h>
 #include <thrombosim/thrombosim.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,15 +42,19 @@ namespace thrombosim
   /** The time loop's state beside the fields and the point history. */
   struct RunState
   {
-    unsigned int         step        = 0;
-    unsigned int         cuts        = 0;
-    std::size_t          next_stage  = 0;
-    double               stage_start = 0.;
-    TimeStepper::State   stepper;
+    /** The time loop where it stands (step, cuts, stages, the stepper). */
+    TimeLoop::State      loop;
     NewtonSolver::Scales newton;
     /** The tables, the counters and the Newton histories of the summary. */
     RunSummary                                  summary;
     std::vector<std::pair<double, std::string>> pvd_records;
+
+    /**
+     * Puts what the checkpoint holds of the summary (the tables, counters and Newton
+     * histories so far) into @p to; its mesh counts stay the present run's own.
+     */
+    void
+    restore_summary(RunSummary &to) const;
   };
 
   template <int dim>
@@ -63,7 +69,7 @@ namespace thrombosim
                 const Parameters          &par,
                 const std::string         &prm_text);
 
-    /** Writes the checkpoint of step @p state.step into @p run_dir (collective). */
+    /** Writes the checkpoint of step @p state.loop.step into @p run_dir (collective). */
     void
     write(const std::string &run_dir, const RunState &state, const Vector &solution);
 
@@ -84,6 +90,10 @@ namespace thrombosim
     /** The complete checkpoints of @p run_dir, newest first. */
     static std::vector<std::string>
     list(const std::string &run_dir);
+
+    /** The size on disk of the newest checkpoint of @p run_dir (every rank's file), 0 if none. */
+    static std::uintmax_t
+    newest_bytes(const std::string &run_dir);
 
     /**
      * Removes this program's checkpoints (complete and interrupted) from @p run_dir/checkpoints,
