@@ -72,6 +72,7 @@ add_library(thrombosim_lib
   source/io/checkpoint_folders.cc
   source/io/collective.cc
   source/io/fit_parameters.cc
+  source/io/history_footprint.cc
   source/io/material_parameters.cc
   source/io/mesh_type_parameters.cc
   source/io/output_fields.cc

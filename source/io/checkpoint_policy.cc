@@ -3,6 +3,11 @@
  * When a run writes a checkpoint (io/checkpoint_policy.h).
  */
 
+#include <deal.II/base/array_view.h>
+#include <deal.II/base/mpi.h>
+
+#include <thrombosim/base/interruption.h>
+#include <thrombosim/base/text.h>
 #include <thrombosim/io/checkpoint_policy.h>
 
 #include <string>
@@ -19,6 +24,39 @@ namespace thrombosim
   CheckpointPolicy::time_due(const double wall_time) const
   {
     return s.every_seconds > 0. && wall_time - last_written >= s.every_seconds;
+  }
+
+
+
+  CheckpointPolicy::Agreement
+  CheckpointPolicy::agree(const MPI_Comm &mpi, const double wall_time) const
+  {
+    using namespace dealii;
+    const bool         by_time  = Utilities::MPI::this_mpi_process(mpi) == 0 && time_due(wall_time);
+    const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()), by_time ? 1u : 0u};
+    unsigned int       all[2];
+    Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
+                        mpi,
+                        ArrayView<unsigned int>(all, 2));
+    Agreement a;
+    a.signal   = static_cast<int>(all[0]);
+    a.time_due = all[1] != 0;
+    return a;
+  }
+
+
+
+  std::string
+  CheckpointPolicy::stopped_line(const int          signal,
+                                 const unsigned int step,
+                                 const double       time,
+                                 const std::string &directory)
+  {
+    const std::string where = directory.empty() ?
+                                std::string("no output directory: no checkpoint") :
+                                "checkpoint in " + directory + "/checkpoints";
+    return "stopped by signal " + std::to_string(signal) + " after step " + std::to_string(step) +
+           " at t = " + scientific(time) + " s (" + where + ")";
   }
 
 

@@ -3,6 +3,8 @@
  * What a run says as it goes (io/run_log.h).
  */
 
+#include <deal.II/base/timer.h>
+
 #include <thrombosim/base/text.h>
 #include <thrombosim/io/run_log.h>
 
@@ -11,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace thrombosim
 {
@@ -103,6 +106,21 @@ namespace thrombosim
 
 
 
+  std::vector<std::string>
+  RunLog::start_lines(const Start &s)
+  {
+    std::vector<std::string> lines = {
+      "thrombosim: " + std::string(s.axisymmetric ? "axisymmetric" : "3d") + ", " +
+      std::to_string(s.n_cells) + " cells, " + std::to_string(s.n_dofs) + " dofs, volume " +
+      scientific(s.reference_volume) + " mm^3, " + std::to_string(s.n_ranks) + " rank(s) x " +
+      std::to_string(s.n_threads) + " thread(s), linear solver " + s.linear_solver};
+    if (!s.amg_unsuited.empty())
+      lines.push_back("  Linear solver/Type = auto: direct above Amg above too: " + s.amg_unsuited);
+    return lines;
+  }
+
+
+
   std::string
   RunLog::step_line(const Step &s)
   {
@@ -112,6 +130,39 @@ namespace thrombosim
       << " s  dt = " << scientific(s.dt) << " s  Newton " << s.newton << "  elapsed " << std::fixed
       << std::setprecision(1) << s.elapsed << " s  ETA " << eta << " s (" << std::setprecision(0)
       << s.steps_left << " steps)";
+    return o.str();
+  }
+
+
+
+  std::string
+  RunLog::step_failed_line(const double t, const double dt, const std::string &why)
+  {
+    return "step failed at t = " + scientific(t) + " (dt = " + scientific(dt) + "): " + why +
+           "; cutting the step";
+  }
+
+
+
+  std::string
+  RunLog::three_cuts_line(const unsigned int max_newton_iterations)
+  {
+    return "  3 cuts in a row have not helped: a failure that does not go away with a "
+           "smaller step comes from a load applied at once (ramp it with a load curve, or a "
+           "stage), too few Newton iterations (Newton/Max iterations = " +
+           std::to_string(max_newton_iterations) +
+           ") or an inadmissible target (a prescribed state the material cannot take)";
+  }
+
+
+
+  std::string
+  RunLog::checkpoint_line(const Checkpoint &c)
+  {
+    std::ostringstream o;
+    o << "checkpoint after step " << c.step << " at t = " << c.time << " (" << c.why << "; "
+      << std::fixed << std::setprecision(2) << c.seconds << " s, " << std::setprecision(1)
+      << c.bytes / 1e6 << " MB)";
     return o.str();
   }
 
@@ -130,6 +181,23 @@ namespace thrombosim
 
 
 
+  RunLog::Totals
+  RunLog::totals(const RunSummary   &s,
+                 const unsigned long linear_iterations,
+                 const unsigned long amg_setups)
+  {
+    Totals t;
+    t.steps             = s.steps;
+    t.newton_iterations = s.newton_iterations;
+    t.failed_steps      = s.failed_steps;
+    t.linear_iterations = linear_iterations;
+    t.amg_setups        = amg_setups;
+    t.wall_seconds      = s.wall_seconds;
+    return t;
+  }
+
+
+
   std::string
   RunLog::time_line(const Phases &p, const double wall)
   {
@@ -137,5 +205,28 @@ namespace thrombosim
     return "time: assembly " + share(p.assembly, wall) + ", linear solves " + share(p.solve, wall) +
            ", fibre history " + share(p.history, wall) + ", output " + share(p.output, wall) +
            ", the rest " + share(std::max(rest, 0.), wall);
+  }
+
+
+
+  RunLog::Phases
+  RunLog::phase_totals(const dealii::TimerOutput &timer, RunSummary &summary)
+  {
+    const auto seconds    = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+    const auto seconds_in = [&](const std::string &phase) {
+      const auto it = seconds.find(phase);
+      return it == seconds.end() ? 0. : it->second;
+    };
+    // The names of MixtureProblem's TimerOutput::Scope.
+    summary.assembly_seconds = seconds_in("assembly");
+    summary.solve_seconds    = seconds_in("solve");
+    summary.history_seconds  = seconds_in("history");
+    summary.output_seconds   = seconds_in("output");
+    Phases p;
+    p.assembly = summary.assembly_seconds;
+    p.solve    = summary.solve_seconds;
+    p.history  = summary.history_seconds;
+    p.output   = summary.output_seconds;
+    return p;
   }
 } // namespace thrombosim

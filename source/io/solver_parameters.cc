@@ -54,6 +54,26 @@ namespace thrombosim
 
 
 
+  LinearSolverChoice
+  linear_solver_choice(const Parameters   &par,
+                       const unsigned long n_dofs,
+                       const unsigned int  n_ranks)
+  {
+    LinearSolver::Settings solver = linear_solver_settings(par);
+    const auto             method = LinearSolver::resolve(solver, n_dofs, n_ranks, true);
+    LinearSolverChoice     choice;
+    choice.name = LinearSolver::name(method);
+    // Said only where what is known against amg kept auto from it.
+    const std::string unsuited = solver.amg_unsuited;
+    solver.amg_unsuited.clear();
+    if (!unsuited.empty() && method != LinearSolver::Settings::Method::amg &&
+        LinearSolver::resolve(solver, n_dofs, n_ranks, true) == LinearSolver::Settings::Method::amg)
+      choice.amg_unsuited = unsuited;
+    return choice;
+  }
+
+
+
   NewtonSolver::Settings
   newton_settings(const Parameters &par)
   {

@@ -3,14 +3,15 @@
 /**
  * @file
  * When a run writes a checkpoint (the Checkpoint section, doc/running.md): every N converged
- * steps, at every must-point, every S seconds of wall time, and how many it keeps. Only the
- * decision: the files are io/checkpoint.h's, the collective agreement (a signal on one rank,
- * rank 0's clock) the caller's.
+ * steps, at every must-point, every S seconds of wall time, at a signal, and how many it
+ * keeps; every rank agrees on it (a signal may reach one rank only, the clock is rank 0's).
+ * Only the decision: the files are io/checkpoint.h's.
  */
 
 #include <thrombosim/io/parameters.h>
 
 #include <cstddef>
+#include <mpi.h>
 #include <string>
 
 namespace thrombosim
@@ -23,6 +24,26 @@ namespace thrombosim
     /** Whether Every seconds asks for a checkpoint at wall time @p wall_time. */
     bool
     time_due(const double wall_time) const;
+
+    /** What every rank agrees on after a step. */
+    struct Agreement
+    {
+      int  signal   = 0;     // the largest signal any rank has received (0: none)
+      bool time_due = false; // time_due() of rank 0's @p wall_time
+    };
+    /** The signals of every rank and rank 0's time_due(@p wall_time). Collective. */
+    Agreement
+    agree(const MPI_Comm &mpi, const double wall_time) const;
+
+    /**
+     * The line a run stopped by @p signal after @p step at @p time (s) ends with, saying
+     * where its checkpoint is (none without an output @p directory).
+     */
+    static std::string
+    stopped_line(const int          signal,
+                 const unsigned int step,
+                 const double       time,
+                 const std::string &directory);
 
     /** What the step says about the next checkpoint. */
     struct Step

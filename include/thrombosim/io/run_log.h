@@ -8,8 +8,17 @@
  * written over it (Output/Progress).
  */
 
+#include <thrombosim/thrombosim.h>
+
+#include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
+
+namespace dealii
+{
+  class TimerOutput;
+}
 
 namespace thrombosim
 {
@@ -50,6 +59,22 @@ namespace thrombosim
     void
     end_progress();
 
+    /** What the first line says of a run: the mesh, the dofs, where it runs, its solver. */
+    struct Start
+    {
+      bool          axisymmetric     = false;
+      unsigned long n_cells          = 0;
+      unsigned long n_dofs           = 0;
+      double        reference_volume = 0.; // mm^3
+      unsigned int  n_ranks          = 1;
+      unsigned int  n_threads        = 1;
+      std::string   linear_solver; // the method Linear solver/Type resolved to
+      std::string   amg_unsuited;  // why auto kept from amg, where only that did; "" if not
+    };
+    /** The run's first line, and a second with the reason auto kept from amg, if any. */
+    static std::vector<std::string>
+    start_lines(const Start &s);
+
     /** A converged step as the progress line shows it. */
     struct Step
     {
@@ -65,6 +90,25 @@ namespace thrombosim
     static std::string
     step_line(const Step &s);
 
+    /** A failed step t - dt -> @p t and why (a PhysicsError's message): the step is cut. */
+    static std::string
+    step_failed_line(const double t, const double dt, const std::string &why);
+    /** What a step that fails after three cuts in a row may need (Newton/Max iterations). */
+    static std::string
+    three_cuts_line(const unsigned int max_newton_iterations);
+
+    /** A checkpoint written after a step, for the log file. */
+    struct Checkpoint
+    {
+      unsigned int   step = 0;
+      double         time = 0.;    // s
+      std::string    why;          // the parameter or event that asked for it
+      double         seconds = 0.; // wall time of the write
+      std::uintmax_t bytes   = 0;  // on disk, every rank's file
+    };
+    static std::string
+    checkpoint_line(const Checkpoint &c);
+
     /** The counts of a finished run ("done:"); linear solves and AMG set-ups if any. */
     struct Totals
     {
@@ -77,6 +121,11 @@ namespace thrombosim
     };
     static std::string
     done_line(const Totals &t);
+    /** The totals of @p s, with the linear solver's iterations and AMG set-ups. */
+    static Totals
+    totals(const RunSummary   &s,
+           const unsigned long linear_iterations,
+           const unsigned long amg_setups);
 
     /** Where the wall time went ("time:"), each phase with its share of @p wall. */
     struct Phases
@@ -85,6 +134,13 @@ namespace thrombosim
     };
     static std::string
     time_line(const Phases &p, const double wall);
+    /**
+     * The wall time of the phases "assembly", "solve", "history" and "output" of @p timer (0
+     * for one never entered), also written to @p summary's assembly_seconds, solve_seconds,
+     * history_seconds and output_seconds.
+     */
+    static Phases
+    phase_totals(const dealii::TimerOutput &timer, RunSummary &summary);
 
   private:
     const bool    console;
