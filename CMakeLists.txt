@@ -148,7 +148,8 @@ function(thrombosim_test name)
 endfunction()
 
 thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
-  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc)
+  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc
+  tests/unit/test_jacobian_check.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE

@@ -1,13 +1,17 @@
 /**
  * @file
- * The block-wise comparison of a Jacobian with finite differences (solvers/jacobian_check.h).
+ * A Jacobian against its finite differences, block by block (solvers/jacobian_check.h).
  */
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
 
 #include <thrombosim/base/text.h>
 #include <thrombosim/solvers/jacobian_check.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
 
 namespace thrombosim
@@ -61,4 +65,71 @@ namespace thrombosim
       *report = table.str();
     return worst;
   }
+
+
+
+  namespace jacobian_check
+  {
+    void
+    perturb(Vector &x, const double perturbation)
+    {
+      std::mt19937                           gen(42);
+      std::uniform_real_distribution<double> dist(-1., 1.);
+      for (const auto i : x.locally_owned_elements())
+        x[i] += perturbation * dist(gen) * std::max(1e-3, std::abs(x[i]));
+      x.compress(dealii::VectorOperation::insert);
+    }
+
+
+
+    dealii::FullMatrix<double>
+    finite_differences(const Vector &x, const Rhs &rhs)
+    {
+      const unsigned int         n = x.size();
+      dealii::FullMatrix<double> K_fd(n, n);
+      Vector                     rp(x.locally_owned_elements(), x.get_mpi_communicator()), rm(rp);
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          const double h = 1e-6 * std::max(1e-3, std::abs(x[j]));
+          Vector       s(x);
+          s[j] += h;
+          s.compress(dealii::VectorOperation::insert);
+          rhs(s, rp);
+          s[j] -= 2 * h;
+          s.compress(dealii::VectorOperation::insert);
+          rhs(s, rm);
+          // rhs = -R
+          for (unsigned int i = 0; i < n; ++i)
+            K_fd(i, j) = -(rp[i] - rm[i]) / (2 * h);
+        }
+      return K_fd;
+    }
+
+
+
+    dealii::FullMatrix<double>
+    dense(const dealii::TrilinosWrappers::SparseMatrix &K)
+    {
+      dealii::FullMatrix<double> D(K.m(), K.n());
+      for (unsigned int i = 0; i < K.m(); ++i)
+        for (auto it = K.begin(i); it != K.end(i); ++it)
+          D(i, it->column()) = it->value();
+      return D;
+    }
+
+
+
+    double
+    error(const dealii::TrilinosWrappers::SparseMatrix &K,
+          const Vector                                 &x,
+          const Rhs                                    &rhs,
+          const std::vector<unsigned char>             &field_of,
+          const std::vector<std::string>               &names,
+          std::string                                  *report)
+    {
+      AssertThrow(dealii::Utilities::MPI::n_mpi_processes(x.get_mpi_communicator()) == 1,
+                  dealii::ExcMessage("the Jacobian check runs on one rank"));
+      return jacobian_block_error(dense(K), finite_differences(x, rhs), field_of, names, report);
+    }
+  } // namespace jacobian_check
 } // namespace thrombosim

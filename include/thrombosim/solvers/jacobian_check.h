@@ -3,11 +3,15 @@
 /**
  * @file
  * The comparison of an assembled Jacobian with its central finite differences, block by
- * block of the fields (the Jacobian check of thrombosim.h's jacobian_error()).
+ * block of the fields (the Jacobian check of thrombosim.h's jacobian_error()): the state
+ * perturbed, the differences of a residual, and the block-wise comparison.
  */
 
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,4 +30,42 @@ namespace thrombosim
                        const std::vector<unsigned char> &field_of,
                        const std::vector<std::string>   &names,
                        std::string                      *report = nullptr);
+
+  namespace jacobian_check
+  {
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    /** @p rhs(x, r) puts the right-hand side -R(x) of the residual R at @p x into @p r. */
+    using Rhs = std::function<void(const Vector &x, Vector &r)>;
+
+    /**
+     * Moves each entry x_i of @p x by @p perturbation d max(1e-3, |x_i|), d uniform in
+     * [-1, 1] and drawn in the order of the entries from a fixed seed (a Jacobian must be
+     * right away from equilibrium too; the same draw every time).
+     */
+    void
+    perturb(Vector &x, const double perturbation);
+
+    /**
+     * The central finite differences of R at @p x (one rank): column j is
+     * -(rhs(x + h e_j) - rhs(x - h e_j)) / 2h, h = 1e-6 max(1e-3, |x_j|).
+     */
+    dealii::FullMatrix<double>
+    finite_differences(const Vector &x, const Rhs &rhs);
+
+    /** @p K as a dense matrix (one rank). */
+    dealii::FullMatrix<double>
+    dense(const dealii::TrilinosWrappers::SparseMatrix &K);
+
+    /**
+     * jacobian_block_error() of the Jacobian @p K assembled at @p x against the finite
+     * differences of @p rhs there; one rank only (throws otherwise).
+     */
+    double
+    error(const dealii::TrilinosWrappers::SparseMatrix &K,
+          const Vector                                 &x,
+          const Rhs                                    &rhs,
+          const std::vector<unsigned char>             &field_of,
+          const std::vector<std::string>               &names,
+          std::string                                  *report = nullptr);
+  } // namespace jacobian_check
 } // namespace thrombosim
