@@ -4,7 +4,10 @@
  */
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/hp/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
 
 #include <thrombosim/assembly/discretisation_tools.h>
 
@@ -75,6 +78,20 @@ namespace thrombosim
       norms[f] = std::sqrt(Utilities::MPI::sum(local[f], disc.mpi));
   }
 
+
+
+  template <int dim>
+  void
+  reinit_matrix(const Discretisation<dim>       &disc,
+                const AffineConstraints<double> &constraints,
+                TrilinosWrappers::SparseMatrix  &matrix)
+  {
+    DynamicSparsityPattern dsp(disc.relevant);
+    DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, constraints, true);
+    SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, disc.mpi, disc.relevant);
+    matrix.reinit(disc.owned, disc.owned, dsp, disc.mpi);
+  }
+
   template std::vector<types::material_id>
   mixture_material_ids(const Discretisation<2> &);
   template std::vector<types::material_id>
@@ -93,4 +110,12 @@ namespace thrombosim
               const TrilinosWrappers::MPI::Vector &,
               const AffineConstraints<double> *,
               std::vector<double> &);
+  template void
+  reinit_matrix(const Discretisation<2> &,
+                const AffineConstraints<double> &,
+                TrilinosWrappers::SparseMatrix &);
+  template void
+  reinit_matrix(const Discretisation<3> &,
+                const AffineConstraints<double> &,
+                TrilinosWrappers::SparseMatrix &);
 } // namespace thrombosim

@@ -4,6 +4,7 @@
  */
 
 #include <thrombosim/assembly/boundary_conditions.h>
+#include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/initial_state.h>
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
@@ -154,6 +155,20 @@ namespace thrombosim
   }
 
 
+
+  TimeLoop::Settings
+  time_loop_settings(const Parameters &p, const LoadCurveRegistry &curves)
+  {
+    TimeLoop::Settings settings;
+    settings.stepper   = run_time_settings(p, curves);
+    settings.max_steps = p.time.max_steps;
+    for (const Parameters::Stage &stage : p.stages)
+      settings.stage_durations.push_back(stage.duration);
+    return settings;
+  }
+
+
+
   void
   read_load_curves(const Parameters &p, LoadCurveRegistry &curves)
   {
@@ -176,6 +191,21 @@ namespace thrombosim
     if (!curves.has(p.thrombus.active_stress_curve))
       throw InputError("Thrombus/Active stress curve: '" + p.thrombus.active_stress_curve +
                        "' is not defined in 'Load curves/Curves'");
+  }
+
+
+
+  DiscretisationSpaces
+  discretisation_spaces(const Parameters &p)
+  {
+    DiscretisationSpaces s;
+    s.degree_u      = p.fe.degree_u;
+    s.degree_p      = p.fe.degree_p;
+    s.degree_c      = p.fe.degree_c;
+    s.solid_regions = p.mesh.solid_regions;
+    s.three_field_wall =
+      p.solid_region.formulation == Parameters::SolidRegion::Formulation::three_field;
+    return s;
   }
 
 

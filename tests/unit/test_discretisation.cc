@@ -1,9 +1,11 @@
 // Requirement (issue 26): the discretisation's queries and the state operations MixtureProblem
-// wires (assembly/discretisation.h, assembly/initial_state.h, solvers/field_layout.h,
-// solvers/jacobian_check.h) compute what their closed forms say: the reference volume of a
-// box and of an axisymmetric hollow cylinder, the mixture's material ids, the per-field norms,
-// the initial p-tilde = -R theta Phi c (per region too), a stage's solute at constant fluid
-// pressure, the displacement nodes and their Q1 weights, and the block-wise Jacobian error.
+// wires (assembly/discretisation.h, assembly/discretisation_tools.h, assembly/initial_state.h,
+// solvers/field_layout.h, solvers/jacobian_check.h, io/material_parameters.h's spaces) compute
+// what their closed forms say: the spaces of the parameters, the matrix pattern of one cell,
+// the reference volume of a box and of an axisymmetric hollow cylinder, the mixture's material
+// ids, the per-field norms, the initial p-tilde = -R theta Phi c (per region too), a stage's
+// solute at constant fluid pressure, the displacement nodes and their Q1 weights, and the
+// block-wise Jacobian error.
 
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -14,6 +16,8 @@
 #include <thrombosim/assembly/discretisation_tools.h>
 #include <thrombosim/assembly/initial_state.h>
 #include <thrombosim/base/text.h>
+#include <thrombosim/io/material_parameters.h>
+#include <thrombosim/io/parameters.h>
 #include <thrombosim/solvers/field_layout.h>
 #include <thrombosim/solvers/jacobian_check.h>
 
@@ -290,4 +294,44 @@ TEST(JacobianCheck, BlockErrorsRelativeToTheBlock)
   EXPECT_NEAR(jacobian_block_error(K, K_fd, field_of, names), 0.1 / 4., 1e-14);
   K_fd(0, 1) = 1.;
   EXPECT_NEAR(jacobian_block_error(K, K_fd, field_of, names), 1e-9 / 2e-3, 1e-12);
+}
+
+// Requirement: the spaces are the Finite element section's degrees, Mesh/Solid regions and
+// whether the solid region's Formulation is three-field.
+TEST(Discretisation, SpacesOfTheParameters)
+{
+  Parameters p;
+  p.fe.degree_u          = 1;
+  p.fe.degree_p          = 2;
+  p.fe.degree_c          = 3;
+  p.mesh.solid_regions   = {4, 7};
+  DiscretisationSpaces s = discretisation_spaces(p);
+  EXPECT_EQ(s.degree_u, 1u);
+  EXPECT_EQ(s.degree_p, 2u);
+  EXPECT_EQ(s.degree_c, 3u);
+  EXPECT_EQ(s.solid_regions, (std::vector<unsigned int>{4, 7}));
+  EXPECT_TRUE(s.three_field_wall); // the default formulation
+  p.solid_region.formulation = Parameters::SolidRegion::Formulation::displacement;
+  EXPECT_FALSE(discretisation_spaces(p).three_field_wall);
+}
+
+// Requirement: the matrix of one Q1/Q1 mixture cell couples all its 8 x 3 + 8 = 32 dofs
+// (32^2 entries), a constrained dof's row and column included (x_0 = x_1: the pattern must
+// hold what any later constraint set couples; without them it would have 32^2 - 2 x 31).
+TEST(Discretisation, MatrixPatternOfOneCell)
+{
+  parallel::distributed::Triangulation<3> tria(MPI_COMM_WORLD);
+  GridGenerator::hyper_cube(tria);
+  Discretisation<3> disc(MPI_COMM_WORLD, false, 0, tria);
+  disc.distribute(spaces<3>(1));
+  ASSERT_EQ(disc.dof_handler.n_dofs(), 32u);
+  AffineConstraints<double> constraints(disc.relevant);
+  constraints.add_line(0);
+  constraints.add_entry(0, 1, 1.);
+  constraints.close();
+  TrilinosWrappers::SparseMatrix matrix;
+  reinit_matrix(disc, constraints, matrix);
+  EXPECT_EQ(matrix.m(), 32u);
+  EXPECT_EQ(matrix.n(), 32u);
+  EXPECT_EQ(matrix.n_nonzero_elements(), 32u * 32u);
 }

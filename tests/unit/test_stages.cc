@@ -3,6 +3,7 @@
 // they ramp or switch on, and keep the reactions off unless they say otherwise.
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/load_curve.h>
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/material_parameters.h>
 #include <thrombosim/io/stages.h>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace thrombosim;
 
@@ -136,4 +138,20 @@ TEST(Stages, StepperSegments)
     }
   for (const double b : {-160., -60., -10., 0., 1000.})
     EXPECT_NE(std::find(times.begin(), times.end(), b), times.end()) << b;
+}
+
+// Requirement: the time loop of a run takes the stepper of run_time_settings() (from the first
+// stage's start), each stage's duration in order and Time/Maximum steps.
+TEST(Stages, TimeLoopSettings)
+{
+  Parameters p     = staged();
+  p.time.max_steps = 77;
+  LoadCurveRegistry curves;
+  add_stage_curves(p, curves);
+  const TimeLoop::Settings s = time_loop_settings(p, curves);
+  EXPECT_EQ(s.stage_durations, (std::vector<double>{100., 50., 10.}));
+  EXPECT_EQ(s.max_steps, 77u);
+  EXPECT_DOUBLE_EQ(s.stepper.start_time, -160.);
+  EXPECT_EQ(s.stepper.segments.size(), 4u); // three stages and the evolution after them
+  EXPECT_DOUBLE_EQ(s.stepper.initial_step, 1.);
 }

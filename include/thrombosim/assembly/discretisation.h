@@ -25,6 +25,19 @@
 
 namespace thrombosim
 {
+  /**
+   * What Discretisation::distribute() builds: the polynomial degrees (Finite element section),
+   * the material ids of the solid-only cells (Mesh/Solid regions) and the wall's element
+   * (Material/Solid region/Formulation). Filled from the parameters; no defaults here.
+   */
+  struct DiscretisationSpaces
+  {
+    unsigned int              degree_u = 0, degree_p = 0, degree_c = 0;
+    std::vector<unsigned int> solid_regions;
+    /** true: pbar and Jbar matched to degree_u (three-field); false: pointwise. */
+    bool three_field_wall = false;
+  };
+
   template <int dim>
   class Discretisation
   {
@@ -34,18 +47,8 @@ namespace thrombosim
                    const unsigned int                                 n_solutes,
                    dealii::parallel::distributed::Triangulation<dim> &tria);
 
-    /**
-     * What distribute() builds: the polynomial degrees (Finite element section), the material
-     * ids of the solid-only cells (Mesh/Solid regions) and the wall's element (Material/Solid
-     * region/Formulation). Filled by the caller from the parameters; no defaults here.
-     */
-    struct Spaces
-    {
-      unsigned int              degree_u = 0, degree_p = 0, degree_c = 0;
-      std::vector<unsigned int> solid_regions;
-      /** true: pbar and Jbar matched to degree_u (three-field); false: pointwise. */
-      bool three_field_wall = false;
-    };
+    /** What distribute() builds (io/material_parameters.h's discretisation_spaces()). */
+    using Spaces = DiscretisationSpaces;
 
     /** The spaces of @p spaces on the mesh; solid cells by material id. */
     void

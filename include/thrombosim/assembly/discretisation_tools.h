@@ -3,11 +3,13 @@
 /**
  * @file
  * Queries of a discretisation (assembly/discretisation.h), in the manner of deal.II's
- * DoFTools: the material ids of its mixture cells, the volume of its reference configuration
- * and the per-field norms of a vector of its unknowns. Each is collective.
+ * DoFTools: the material ids of its mixture cells, the volume of its reference configuration,
+ * the per-field norms of a vector of its unknowns, and the pattern of its matrix. Each is
+ * collective.
  */
 
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <thrombosim/assembly/discretisation.h>
@@ -39,4 +41,15 @@ namespace thrombosim
               const dealii::TrilinosWrappers::MPI::Vector &v,
               const dealii::AffineConstraints<double>     *skip,
               std::vector<double>                         &norms);
+
+  /**
+   * @p matrix with the couplings of @p disc's dofs under @p constraints, the constrained
+   * entries kept (so the pattern holds the couplings of every constraint set that makes no
+   * more), rows and columns the owned dofs.
+   */
+  template <int dim>
+  void
+  reinit_matrix(const Discretisation<dim>               &disc,
+                const dealii::AffineConstraints<double> &constraints,
+                dealii::TrilinosWrappers::SparseMatrix  &matrix);
 } // namespace thrombosim

@@ -9,6 +9,7 @@
  * same material and take the same steps.
  */
 
+#include <thrombosim/base/time_loop.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/reactive_fibres.h>
@@ -20,6 +21,7 @@ namespace thrombosim
 {
   class LoadCurveRegistry;
   struct BoundaryContext;
+  struct DiscretisationSpaces;
   struct SoluteStart;
 
   /** Thrombus/Fibrin, Thrombus/Collagen and Material/Solid volume fraction of @p p. */
@@ -43,6 +45,10 @@ namespace thrombosim
   TimeStepper::Settings
   run_time_settings(const Parameters &p, const LoadCurveRegistry &curves);
 
+  /** The time loop of a run: run_time_settings(), the stages' durations, Time/Maximum steps. */
+  TimeLoop::Settings
+  time_loop_settings(const Parameters &p, const LoadCurveRegistry &curves);
+
   /** Adds the load curves the stages define (ramps and switches) to @p curves. */
   void
   add_stage_curves(const Parameters &p, LoadCurveRegistry &curves);
@@ -57,6 +63,10 @@ namespace thrombosim
   /** Throws InputError if Thrombus/Active stress curve is not one of @p curves. */
   void
   check_active_stress_curve(const Parameters &p, const LoadCurveRegistry &curves);
+
+  /** The spaces of the Finite element section, the solid regions and the wall's element. */
+  DiscretisationSpaces
+  discretisation_spaces(const Parameters &p);
 
   /** What the boundary conditions take besides their entries (assembly/boundary_conditions.h). */
   BoundaryContext
