@@ -105,7 +105,6 @@ add_library(thrombosim_lib
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
   source/problems/mixture_problem_checkpoint.cc
-  source/problems/mixture_problem_diagnostics.cc
   source/problems/mixture_problem_setup.cc
   source/problems/mixture_problem_steps.cc
   source/problems/run.cc

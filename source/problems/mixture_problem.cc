@@ -1,13 +1,14 @@
 /**
  * @file
  * The mixture problem of a run (problems/mixture_problem.h): its parts wired, the Newton
- * system it is, and the run: the time loop (base/time_loop.h) over its steps. The steps as
- * the loop drives them: mixture_problem_steps.cc; set-up: mixture_problem_setup.cc;
- * checkpoints and restart: mixture_problem_checkpoint.cc; the run's first and last lines and
- * the Jacobian check: mixture_problem_diagnostics.cc; the entry points: run.cc.
+ * system it is, and the run: the time loop (base/time_loop.h) over its steps, between its
+ * first and last lines (io/run_log.h), and the Jacobian check's march. The steps as the loop
+ * drives them: mixture_problem_steps.cc; set-up: mixture_problem_setup.cc; checkpoints and
+ * restart: mixture_problem_checkpoint.cc; the entry points: run.cc.
  */
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
@@ -20,6 +21,7 @@
 #include <thrombosim/io/run_folder.h>
 #include <thrombosim/io/solver_parameters.h>
 #include <thrombosim/problems/mixture_problem.h>
+#include <thrombosim/solvers/jacobian_check.h>
 
 #include <unistd.h>
 
@@ -33,9 +35,7 @@ namespace thrombosim
                                       const std::string &prm_text_in)
     : mpi(MPI_COMM_WORLD)
     , par(par_in)
-    , quiet(quiet_in)
     , prm_text(prm_text_in)
-    , pcout(std::cout, Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 && !quiet_in)
     , tria(MPI_COMM_WORLD)
     , disc(MPI_COMM_WORLD, par_in.axisymmetric, par_in.solutes.list.size(), tria)
     , material(material_settings(par_in))
@@ -44,6 +44,7 @@ namespace thrombosim
     , linear_solver(linear_solver_settings(par_in))
     , newton(newton_settings(par_in), 2 + par_in.solutes.list.size())
     , writer(disc, assembler, material, par)
+    , run_log(Utilities::MPI::this_mpi_process(mpi) == 0 && !quiet_in)
   {
     names = {"u", "p"};
     for (const auto &sol : par.solutes.list)
@@ -144,20 +145,6 @@ namespace thrombosim
 
 
   template <int dim>
-  TimeLoop::Settings
-  MixtureProblem<dim>::loop_settings() const
-  {
-    TimeLoop::Settings settings;
-    settings.stepper   = run_time_settings(par, curves);
-    settings.max_steps = par.time.max_steps;
-    for (const Parameters::Stage &stage : par.stages)
-      settings.stage_durations.push_back(stage.duration);
-    return settings;
-  }
-
-
-
-  template <int dim>
   RunSummary
   MixtureProblem<dim>::run()
   {
@@ -170,7 +157,7 @@ namespace thrombosim
         mpi, par.output.directory, prm_text, restart, run_log, &Checkpoints<dim>::remove_all_own);
     log_start();
 
-    TimeLoop loop(loop_settings());
+    TimeLoop loop(time_loop_settings(par, curves));
     step_data.dt = loop.settings().stepper.initial_step;
     set_time(loop.time());
     step_data.reaction_dt = 0.;
@@ -186,6 +173,79 @@ namespace thrombosim
     loop.run(*this);
     log_end(loop);
     return summary;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::log_start()
+  {
+    RunLog::Start start;
+    start.axisymmetric              = par.axisymmetric;
+    start.n_cells                   = summary.n_cells;
+    start.n_dofs                    = summary.n_dofs;
+    start.reference_volume          = summary.reference_volume;
+    start.n_ranks                   = Utilities::MPI::n_mpi_processes(mpi);
+    start.n_threads                 = MultithreadInfo::n_threads();
+    const LinearSolverChoice solver = linear_solver_choice(par, summary.n_dofs, start.n_ranks);
+    start.linear_solver             = solver.name;
+    start.amg_unsuited              = solver.amg_unsuited;
+    for (const std::string &line : RunLog::start_lines(start))
+      log_line(line);
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::log_end(const TimeLoop &loop)
+  {
+    summary.steps        = loop.step();
+    summary.wall_seconds = clock.wall_time();
+    run_log.end_progress();
+    log_line(RunLog::done_line(
+      RunLog::totals(summary, linear_solver.total_iterations(), linear_solver.amg_setups())));
+    log_line(RunLog::time_line(RunLog::phase_totals(phases, summary), summary.wall_seconds));
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::jacobian_error(const unsigned int steps,
+                                      const double       perturbation,
+                                      std::string       *report)
+  {
+    // March a few steps so that the state is deformed and the history non-trivial.
+    const double dt   = par.time.initial_step;
+    double       time = 0.;
+    set_time(0.);
+    for (unsigned int s = 0; s < steps; ++s)
+      {
+        time += dt;
+        set_step(time - dt, time, dt);
+        solution_ghosted = solution;
+        bcs.compute_dirichlet_targets(time);
+        NewtonHistory h;
+        newton.solve(*this, solution, h, nullptr);
+        commit_history();
+      }
+    jacobian_check::perturb(solution, perturbation);
+    solution_ghosted = solution;
+    time += dt;
+    set_step(time - dt, time, dt);
+    // The residual without constraints, as the differences see it.
+    bcs.constraints.clear();
+    bcs.constraints.reinit(disc.relevant);
+    bcs.constraints.close();
+    Vector rhs(disc.owned, mpi);
+    assemble(true, solution, rhs);
+    const auto unconstrained_rhs = [&](const Vector &x, Vector &r) {
+      assembler.assemble(x, r, step_data, AssemblyOptions::unconstrained());
+    };
+    return jacobian_check::error(
+      jacobian, solution, unconstrained_rhs, disc.field_of_owned, names, report);
   }
 
 

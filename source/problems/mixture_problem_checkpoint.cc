@@ -1,22 +1,17 @@
 /**
  * @file
  * The mixture problem's durable side (problems/mixture_problem.h, doc/running.md): the
- * checkpoints the time loop writes (Checkpoint section, must-points, a signal, a run that
- * cannot go on) and the restart from them. The files themselves are io/checkpoint.h's, the
- * output folder io/run_folder.h's.
+ * checkpoints the time loop writes (after each attempt, when io/checkpoint_policy.h asks or
+ * at a signal; when the run cannot go on) and the restart from them. The files themselves are
+ * io/checkpoint.h's, the output folder io/run_folder.h's.
  */
 
-#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
 #include <thrombosim/base/exceptions.h>
-#include <thrombosim/base/interruption.h>
-#include <thrombosim/base/text.h>
 #include <thrombosim/io/checkpoint.h>
 #include <thrombosim/problems/mixture_problem.h>
 
-#include <cstdint>
-#include <iomanip>
 #include <string>
 #include <vector>
 
@@ -53,17 +48,17 @@ namespace thrombosim
     rs.pvd_records = writer.records();
     Timer write_timer;
     checkpoints->write(par.output.directory, rs, solution);
-    const double seconds = write_timer.wall_time();
-    if (run_log.is_open())
-      {
-        // What it cost: the write's wall time and the newest checkpoint's size on disk (rank
-        // 0 writes the log; the sizes of every rank's file are there).
-        const std::uintmax_t bytes = Checkpoints<dim>::newest_bytes(par.output.directory);
-        run_log.file() << "checkpoint after step " << rs.loop.step << " at t = " << step_data.time
-                       << " (" << why << "; " << std::fixed << std::setprecision(2) << seconds
-                       << " s, " << std::setprecision(1) << bytes / 1e6 << " MB)"
-                       << std::defaultfloat << std::setprecision(6) << '\n';
-      }
+    if (!run_log.is_open())
+      return;
+    // What it cost: the write's wall time and the newest checkpoint's size on disk (rank 0
+    // writes the log; the sizes of every rank's file are there).
+    RunLog::Checkpoint c;
+    c.seconds = write_timer.wall_time();
+    c.bytes   = Checkpoints<dim>::newest_bytes(par.output.directory);
+    c.step    = rs.loop.step;
+    c.time    = step_data.time;
+    c.why     = why;
+    run_log.file() << RunLog::checkpoint_line(c) << '\n';
   }
 
 
@@ -97,32 +92,21 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::checkpoint_after_step(const TimeLoop &loop,
-                                             const bool      converged,
-                                             const double    wall_time)
+  MixtureProblem<dim>::after_attempt(const TimeLoop &loop, const bool converged)
   {
-    // Every rank takes the same decision: a signal may reach one rank only, the wall clock is
-    // rank 0's.
-    const bool by_time =
-      Utilities::MPI::this_mpi_process(mpi) == 0 && checkpoint_policy.time_due(wall_time);
-    const unsigned int flags[2] = {static_cast<unsigned int>(pending_signal()), by_time ? 1u : 0u};
-    unsigned int       all[2];
-    Utilities::MPI::max(ArrayView<const unsigned int>(flags, 2),
-                        mpi,
-                        ArrayView<unsigned int>(all, 2));
-    if (all[0] != 0)
+    TimerOutput::Scope                scope(phases, "output");
+    const double                      wall_time = clock.wall_time();
+    const CheckpointPolicy::Agreement all       = checkpoint_policy.agree(mpi, wall_time);
+    if (all.signal != 0)
       {
-        const std::string signal = "signal " + std::to_string(all[0]);
-        write_checkpoint(loop, signal, wall_time);
+        write_checkpoint(loop, "signal " + std::to_string(all.signal), wall_time);
         if (vtu_step != loop.step() && par.output.vtu)
           write_vtu(loop.step());
         run_log.end_progress();
-        const std::string where = par.output.directory.empty() ?
-                                    std::string("no output directory: no checkpoint") :
-                                    "checkpoint in " + par.output.directory + "/checkpoints";
-        const std::string what  = "stopped by " + signal + " after step " +
-                                 std::to_string(loop.step()) +
-                                 " at t = " + scientific(step_data.time) + " s (" + where + ")";
+        const std::string what = CheckpointPolicy::stopped_line(all.signal,
+                                                                loop.step(),
+                                                                step_data.time,
+                                                                par.output.directory);
         log_line(what);
         throw Interrupted(what + "; continue with the same command and --resume");
       }
@@ -131,7 +115,7 @@ namespace thrombosim
     step.converged        = converged;
     step.at_must_point    = loop.stepper().at_must_point();
     step.finished         = loop.stepper().finished();
-    step.time_due         = all[1] != 0;
+    step.time_due         = all.time_due;
     const std::string why = checkpoint_policy.reason(step);
     if (!why.empty())
       write_checkpoint(loop, why, wall_time);

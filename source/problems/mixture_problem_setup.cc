@@ -5,10 +5,6 @@
  * the initial state, and the solutes a stage sets at its start (assembly/initial_state.h).
  */
 
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/sparsity_tools.h>
-
 #include <thrombosim/assembly/discretisation_tools.h>
 #include <thrombosim/assembly/initial_state.h>
 #include <thrombosim/base/text.h>
@@ -26,34 +22,16 @@ namespace thrombosim
 {
   using namespace dealii;
 
-  namespace
-  {
-    /** The spaces of the Finite element section, the solid regions and the wall's element. */
-    template <int dim>
-    typename Discretisation<dim>::Spaces
-    spaces_of(const Parameters &par)
-    {
-      typename Discretisation<dim>::Spaces s;
-      s.degree_u      = par.fe.degree_u;
-      s.degree_p      = par.fe.degree_p;
-      s.degree_c      = par.fe.degree_c;
-      s.solid_regions = par.mesh.solid_regions;
-      s.three_field_wall =
-        par.solid_region.formulation == Parameters::SolidRegion::Formulation::three_field;
-      return s;
-    }
-  } // namespace
-
   template <int dim>
   void
   MixtureProblem<dim>::setup()
   {
     // The time settings are checked here, so that `thrombosim check` refuses what `run` would
     // (the stepper's order of steps, the step-count guard), and before any file is written.
-    TimeLoop(loop_settings()).check_step_count(); // its stepper refuses steps out of order
+    TimeLoop(time_loop_settings(par, curves)).check_step_count();
     make_mesh<dim>(par, tria);
     check_run_against_mesh(par, tria, bcs);
-    disc.distribute(spaces_of<dim>(par));
+    disc.distribute(discretisation_spaces(par));
     // The fields of the unknowns, for a field-split preconditioner.
     linear_solver.set_layout(field_layout(disc, par.fe.degree_u));
     solution.reinit(disc.owned, mpi);
@@ -67,11 +45,8 @@ namespace thrombosim
     // The sparsity pattern must hold every Dirichlet coupling that any constraint set makes.
     bcs.compute_dirichlet_targets(0.);
     bcs.make_constraints(false, solution_ghosted);
-    DynamicSparsityPattern dsp(disc.relevant);
-    DoFTools::make_sparsity_pattern(disc.dof_handler, dsp, bcs.constraints, true);
-    SparsityTools::distribute_sparsity_pattern(dsp, disc.owned, mpi, disc.relevant);
     linear_solver.release(); // its factorisation refers to the old matrix
-    jacobian.reinit(disc.owned, disc.owned, dsp, mpi);
+    reinit_matrix(disc, bcs.constraints, jacobian);
 
     std::vector<double> c0;
     for (const SoluteStart &solute : solutes)
@@ -92,8 +67,9 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::start_stage(const Parameters::Stage &stage)
+  MixtureProblem<dim>::enter_stage(const std::size_t k)
   {
+    const Parameters::Stage &stage = par.stages[k];
     log_line("stage " + stage.name + " from t = " + scientific(step_data.time) + " s");
     if (stage.set_solutes.empty())
       return;

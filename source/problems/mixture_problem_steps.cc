@@ -1,34 +1,24 @@
 /**
  * @file
  * The mixture problem as the time loop steps it (problems/mixture_problem.h, the SteppedSystem
- * hooks of base/time_loop.h): a stage's start, one backward-Euler step solved by Newton, what
- * a converged step records (tables, fibre history, VTU, the progress line), the return to the
- * last converged state after a failed one, and what stays when the run cannot go on.
+ * hooks of base/time_loop.h): one backward-Euler step solved by Newton, what a converged step
+ * records (tables, fibre history, VTU, the progress line), the return to the last converged
+ * state after a failed one, and what stays when the run cannot go on. A stage's start is in
+ * mixture_problem_setup.cc, the checkpoints after each attempt in mixture_problem_checkpoint.cc.
  */
 
-#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
-#include <thrombosim/base/text.h>
+#include <thrombosim/io/history_footprint.h>
 #include <thrombosim/problems/mixture_problem.h>
 
-#include <algorithm>
 #include <string>
 
 namespace thrombosim
 {
   using namespace dealii;
-
-  template <int dim>
-  void
-  MixtureProblem<dim>::enter_stage(const std::size_t k)
-  {
-    start_stage(par.stages[k]);
-  }
-
-
 
   template <int dim>
   unsigned int
@@ -93,14 +83,9 @@ namespace thrombosim
     solution         = saved;
     solution_ghosted = solution;
     set_time(t_old);
-    log_line("step failed at t = " + scientific(t_old + dt) + " (dt = " + scientific(dt) +
-             "): " + error.what() + "; cutting the step");
+    log_line(RunLog::step_failed_line(t_old + dt, dt, error.what()));
     if (loop.cuts() == 3)
-      log_line("  3 cuts in a row have not helped: a failure that does not go away with a "
-               "smaller step comes from a load applied at once (ramp it with a load curve, or a "
-               "stage), too few Newton iterations (Newton/Max iterations = " +
-               std::to_string(par.newton.max_iterations) +
-               ") or an inadmissible target (a prescribed state the material cannot take)");
+      log_line(RunLog::three_cuts_line(par.newton.max_iterations));
   }
 
 
@@ -120,16 +105,6 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::after_attempt(const TimeLoop &loop, const bool converged)
-  {
-    TimerOutput::Scope scope(phases, "output");
-    checkpoint_after_step(loop, converged, clock.wall_time());
-  }
-
-
-
-  template <int dim>
-  void
   MixtureProblem<dim>::commit_history()
   {
     TimerOutput::Scope             scope(phases, "history");
@@ -138,15 +113,10 @@ namespace thrombosim
       assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
     if (!material.fibres())
       return;
-    const double sums[3] = {double(memory.bytes), double(memory.n_generations), n_points};
-    double       total[3];
-    Utilities::MPI::sum(ArrayView<const double>(sums, 3), mpi, ArrayView<double>(total, 3));
-    summary.max_generations = Utilities::MPI::max(memory.max_generations_per_direction, mpi);
-    summary.history_bytes_per_point = total[0] / std::max(total[2], 1.);
-    history_report = "fibre history: " + scientific(total[1] / std::max(total[2], 1.)) +
-                     " generations and " + scientific(summary.history_bytes_per_point) +
-                     " bytes per point, at most " + std::to_string(summary.max_generations) +
-                     " generations in one direction";
+    const HistoryFootprint footprint = history_footprint(memory, n_points, mpi);
+    summary.max_generations          = footprint.max_generations;
+    summary.history_bytes_per_point  = footprint.bytes_per_point;
+    history_report                   = footprint.line();
   }
 
 

@@ -17,7 +17,6 @@
  * third index is the hoop direction, F_tt = 1 + u_r / R, and integrals carry 2 pi R.
  */
 
-#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
@@ -117,9 +116,7 @@ namespace thrombosim
   private:
     MPI_Comm                                          mpi;
     const Parameters                                  par;
-    const bool                                        quiet;
     const std::string                                 prm_text;
-    dealii::ConditionalOStream                        pcout;
     LoadCurveRegistry                                 curves;
     dealii::parallel::distributed::Triangulation<dim> tria;
     Discretisation<dim>                               disc;
@@ -150,7 +147,7 @@ namespace thrombosim
     /** The step being solved: time, dt, the reaction part of the step, loads. */
     StepData    step_data;
     std::string history_report; // memory of the fibre history, after each commit
-    RunLog      run_log{dealii::Utilities::MPI::this_mpi_process(mpi) == 0 && !quiet};
+    RunLog      run_log;
     RunSummary  summary;
     /** The run's profile (RunSummary's *_seconds): wall time per phase, never printed. */
     dealii::TimerOutput phases{std::cout,
@@ -163,14 +160,8 @@ namespace thrombosim
     /** The step t_old -> t_new of size dt (as the stepper gave it) as the assembly sees it. */
     void
     set_step(const double t_old, const double t_new, const double dt);
-    /** The actions of a stage at its start (solutes it sets). */
-    void
-    start_stage(const Parameters::Stage &stage);
     void
     commit_history();
-    /** The time loop's stepper, stages and step limit (Time, Stages). */
-    TimeLoop::Settings
-    loop_settings() const;
     /** The VTU of the current state, as step @p step. */
     void
     write_vtu(const unsigned int step);
@@ -186,12 +177,6 @@ namespace thrombosim
     /** Restores the newest valid checkpoint of restart_directory; false if there is none. */
     bool
     resume(TimeLoop &loop);
-    /**
-     * After each attempted step: the checkpoints the Checkpoint section asks for, and at a
-     * signal (on any rank) a checkpoint, the VTU and Interrupted.
-     */
-    void
-    checkpoint_after_step(const TimeLoop &loop, const bool converged, const double wall_time);
     /** A line of the log; also on the console. */
     void
     log_line(const std::string &s)
@@ -199,7 +184,9 @@ namespace thrombosim
       run_log.line(s);
     }
 
-    // SteppedSystem (problems/mixture_problem_steps.cc)
+    // SteppedSystem (problems/mixture_problem_steps.cc; a stage's start in _setup.cc, the
+    // checkpoints after each attempt, asked for or at a signal, in _checkpoint.cc)
+    /** The actions of stage @p k at its start (solutes it sets). */
     void
     enter_stage(const std::size_t k) override;
     unsigned int
