@@ -2,6 +2,7 @@
 // central finite differences on distorted cells, 3D and axisymmetric, with deformation,
 // pressure gradients, follower pressure and both permeability laws.
 
+#include "../test_cases.h"
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
@@ -35,40 +36,7 @@ namespace
 {
   // One or two distorted cells, loaded by a follower pressure and a pressure drop, with
   // strain-dependent permeability; Q2/Q1.
-  const char *case_3d = R"(
-subsection Problem
-  set Geometry = 3d
-end
-subsection Mesh
-  set Type = box
-  set Box size = 1, 0.8, 1.2
-  set Box subdivisions = 1, 1, 2
-  set Distortion = 0.25
-end
-subsection Material
-  set Solid volume fraction = 0.2
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x 0.15 ramp
-  set Pressure = 5 0.05 ramp; 3 0.02 ramp
-  set Fluid pressure = 5 0; 0 0.04 ramp
-end
-)";
+  const std::string case_3d = cases::jacobian_box_3d();
 } // namespace
 
 // Requirement: 3D Jacobian equals central finite differences to 1e-6 relative (FD truncation
@@ -88,43 +56,7 @@ TEST(Jacobian, ThreeDimensionalIsochoricLaw)
 // curved-out surface) equals central finite differences to 1e-6 relative.
 TEST(Jacobian, Axisymmetric)
 {
-  const char *case_axi = R"(
-subsection Problem
-  set Geometry = axisymmetric
-end
-subsection Mesh
-  set Type = annulus
-  set Inner radius = 0.3
-  set Outer radius = 1.0
-  set Length = 1.0
-  set Radial cells = 2
-  set Axial cells = 2
-  set Distortion = 0.25
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 2 z 0; 3 z -0.1 ramp
-  set Pressure = 0 0.05 ramp; 1 0.02 ramp
-  set Fluid pressure = 1 0; 0 0.03 ramp
-end
-)";
-  expect_consistent("axisymmetric", case_axi);
+  expect_consistent("axisymmetric", cases::jacobian_annulus_axisymmetric());
 }
 
 // Requirement: a pure-displacement-degree-1 discretisation (Q1/Q1) is also consistent.
@@ -168,7 +100,7 @@ end
 // and 7.1e-2 in K_FD: error 1.)
 TEST(Jacobian, ThreeDimensionalWithSolutes)
 {
-  expect_consistent("3D, two solutes", std::string(case_3d) + solutes);
+  expect_consistent("3D, two solutes", case_3d + solutes);
 }
 
 namespace
@@ -202,100 +134,20 @@ end
 // Requirement: the same in axisymmetry, without and with the thrombus and its reactions.
 TEST(Jacobian, AxisymmetricWithSolutes)
 {
-  const char       *case_axi = R"(
-subsection Problem
-  set Geometry = axisymmetric
-end
-subsection Mesh
-  set Type = annulus
-  set Inner radius = 0.3
-  set Outer radius = 1.0
-  set Length = 1.0
-  set Radial cells = 2
-  set Axial cells = 2
-  set Distortion = 0.25
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 2 z 0; 3 z -0.1 ramp
-  set Pressure = 0 0.05 ramp; 1 0.02 ramp
-  set Fluid pressure = 1 0; 0 0.03 ramp
-end
-)";
+  const std::string case_axi = cases::jacobian_annulus_axisymmetric();
   const std::string sol =
     std::string(solutes).replace(std::string(solutes).find("5 a 1.0 ramp; 4 b 0.6"),
                                  21,
                                  "3 a 1.0 ramp; 2 b 0.6");
-  expect_consistent("axisymmetric, two solutes", std::string(case_axi) + sol);
-  expect_consistent("axisymmetric thrombus with reactions", std::string(case_axi) + sol + thrombus);
+  expect_consistent("axisymmetric, two solutes", case_axi + sol);
+  expect_consistent("axisymmetric thrombus with reactions", case_axi + sol + thrombus);
 }
 
 // Requirement: the Jacobian is exact on the cells of a mixture/solid interface too (a solid-only
 // region beside a mixture with solutes, axisymmetric, distorted cells).
 TEST(Jacobian, RegionInterfaceWithSolutes)
 {
-  const char *case_regions = R"(
-subsection Problem
-  set Geometry = axisymmetric
-end
-subsection Mesh
-  set Type = box
-  set Box size = 0.7, 0.6
-  set Box subdivisions = 3, 2
-  set Distortion = 0.2
-  set Region boxes = 1: 0.45 0.7 0 0.6
-  set Solid regions = 1
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
-end
-subsection Solutes
-  set Names = a
-  set Temperature = 3000
-  subsection a
-    set d0 = 2e-2
-    set d1 = 3e-2
-    set Initial concentration = 0.5
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 1 r 0; 2 z 0
-  set Pressure = 3 0.05 ramp
-  set Fluid pressure = 3 0
-  set Concentration = 3 a 1.0 ramp; 100 a 0.8 ramp
-end
-)";
-  expect_consistent("region interface, one solute", case_regions);
+  expect_consistent("region interface, one solute", cases::region_interface_with_solute());
 }
 
 // Requirement (issue 4, test 3 in the assembled system): with the reactive fibre matrix the 3D
@@ -303,7 +155,7 @@ end
 // the dS/dc coupling the error is 0.2, without dphi_s/dF 1e-2: both are exercised.)
 TEST(Jacobian, ThreeDimensionalThrombusWithReactions)
 {
-  expect_consistent("3D thrombus with reactions", std::string(case_3d) + solutes + thrombus);
+  expect_consistent("3D thrombus with reactions", case_3d + solutes + thrombus);
 }
 
 namespace
@@ -330,9 +182,7 @@ TEST(Jacobian, ThreeDimensionalHolmesMow)
 // case without reactions still passes).
 TEST(Jacobian, ThreeDimensionalThrombusWithHolmesMow)
 {
-  expect_consistent("3D thrombus, Holmes-Mow",
-                    std::string(case_3d) + solutes + thrombus,
-                    holmes_mow);
+  expect_consistent("3D thrombus, Holmes-Mow", case_3d + solutes + thrombus, holmes_mow);
 }
 
 // Requirement: with the dead-load traction (Boundary conditions/Traction) the Jacobian still
@@ -345,35 +195,7 @@ TEST(Jacobian, Traction)
   expect_consistent("3D, traction",
                     case_3d,
                     {"Boundary conditions/Traction=5 x 0.03 ramp; 5 z -0.02 ramp; 3 y 0.01"});
-  const std::string regions = R"(
-subsection Problem
-  set Geometry = axisymmetric
-end
-subsection Mesh
-  set Type = box
-  set Box size = 0.7, 0.6
-  set Box subdivisions = 3, 2
-  set Distortion = 0.2
-  set Region boxes = 1: 0.45 0.7 0 0.6
-  set Solid regions = 1
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
+  const std::string regions = cases::region_interface_axisymmetric() + R"(
 subsection Boundary conditions
   set Displacement = 2 z 0
   set Traction = 1 r 0.03 ramp; 1 z 0.02 ramp; 3 r 0.02 ramp; 3 z 0.04 ramp

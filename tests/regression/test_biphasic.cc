@@ -5,6 +5,7 @@
 
 #include <thrombosim/problems/analytic.h>
 
+#include "../test_cases.h"
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
@@ -452,16 +453,9 @@ end
 // ~1e-6).
 TEST(LargeDeformation, PrestretchedSlabPermeation)
 {
-  const double ls = 1.2, dp = 1e-6, mu = 0.5, lambda = 0.3, p0 = 0.5e-3, p1 = 1e-3;
-  // lambda_z from sigma_zz = 0: mu (1 - lz^-2) + lambda ln(ls^2 lz) lz^-2 = 0, by bisection.
-  double lo = 0.5, hi = 1.5;
-  for (int i = 0; i < 200; ++i)
-    {
-      const double lz   = 0.5 * (lo + hi);
-      const double f    = mu * (1. - 1. / (lz * lz)) + lambda * std::log(ls * ls * lz) / (lz * lz);
-      (f > 0 ? hi : lo) = lz;
-    }
-  const double                   lz = 0.5 * (lo + hi);
+  const cases::PrestretchedSlab  slab;
+  const double                   ls = slab.ls, dp = slab.dp, p0 = slab.p0, p1 = slab.p1;
+  const double                   lz = slab.lambda_z();
   const double                   k0 = 2e-3, kappa = 2., M = 1.5;
   const std::vector<std::string> none,
     holmes_mow = {"Material/Permeability/Law=Holmes-Mow",
@@ -470,51 +464,7 @@ TEST(LargeDeformation, PrestretchedSlabPermeation)
                   "Material/Permeability/Holmes-Mow/M=" + std::to_string(M)};
   for (const std::string law : {"J^-2 b", "isochoric", "Holmes-Mow"})
     {
-      std::ostringstream prm;
-      prm << R"(
-subsection Mesh
-  set Type = box
-  set Box size = 1, 1, 1
-  set Box subdivisions = 1, 1, 1
-end
-subsection Material
-  subsection Ground substance
-    set mu = )"
-          << mu << R"(
-    set lambda = )"
-          << lambda << R"(
-  end
-  subsection Permeability
-    set Law = )"
-          << law << R"(
-    set p0 = )"
-          << p0 << R"(
-    set p1 = )"
-          << p1 << R"(
-  end
-end
-subsection Time
-  set End time = 100000
-  set Initial step = 0.1
-  set Maximum step = 10000
-  set Growth factor = 2
-  set Easy iterations = 10
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x )"
-          << ls - 1 << R"( ramp; 3 y )" << ls - 1 << R"( ramp
-  set Fluid pressure = 4 )"
-          << dp << R"( ramp; 5 0
-end
-subsection Output
-  set Probes = c: 0.5 0.5 0.5
-  set Boundary reports = 5
-end
-)";
-      const RunSummary        s    = run_text(prm.str(), law == "Holmes-Mow" ? holmes_mow : none);
+      const RunSummary        s = run_text(slab.text(law), law == "Holmes-Mow" ? holmes_mow : none);
       const std::size_t       last = s.boundaries.rows.size() - 1;
       const double            Q    = s.boundaries.at(last, "b5_Q");
       const double            J    = s.probes.at(last, "c_J");

@@ -10,12 +10,13 @@
 #include <thrombosim/io/parameters.h>
 #include <thrombosim/materials/transport_law.h>
 
+#include "../test_cases.h"
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 using namespace thrombosim;
@@ -80,27 +81,11 @@ namespace
     return nullptr;
   }
 
-  /**
-   * A unit block stretched laterally to @p ls (boundaries 1 and 3) and drained through z by a
-   * pressure drop @p dp from boundary 4 to 5, steady at the end; its permeability law @p law.
-   */
+  /** The pre-stretched slab (tests/test_cases.h) with its permeability law @p law. */
   std::string
-  slab(const double ls, const double dp, const std::string &law)
+  slab(const std::string &law)
   {
-    std::ostringstream prm;
-    prm << "subsection Mesh\n  set Type = box\n  set Box size = 1, 1, 1\n"
-        << "  set Box subdivisions = 1, 1, 1\nend\n"
-        << "subsection Material\n  subsection Ground substance\n    set mu = 0.5\n"
-        << "    set lambda = 0.3\n  end\n  subsection Permeability\n    set Law = " << law
-        << "\n  end\nend\n"
-        << "subsection Time\n  set End time = 100000\n  set Initial step = 0.1\n"
-        << "  set Maximum step = 10000\n  set Growth factor = 2\n  set Easy iterations = 10\nend\n"
-        << "subsection Load curves\n  set Curves = ramp: 0 0, 1 1\nend\n"
-        << "subsection Boundary conditions\n  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x "
-        << ls - 1 << " ramp; 3 y " << ls - 1 << " ramp\n  set Fluid pressure = 4 " << dp
-        << " ramp; 5 0\nend\n"
-        << "subsection Output\n  set Probes = c: 0.5 0.5 0.5\n  set Boundary reports = 5\nend\n";
-    return prm.str();
+    return cases::PrestretchedSlab().text(law);
   }
 } // namespace
 
@@ -151,19 +136,21 @@ TEST(TransportLawRegistry, ParameterIsRangeChecked)
       }
     return std::string();
   };
-  const std::string slab_text = slab(1.2, 1e-6, "Dummy J squared");
+  const std::string slab_text = slab("Dummy J squared");
   // Through --set: named with its subsection.
   const std::string set = message(slab_text, {"Material/Permeability/Dummy J squared/k0=20"});
   std::cout << "k0 = 20 by --set: " << set << std::endl;
   for (const std::string part : {"Material/Permeability/Dummy J squared/k0", "20", "0...10"})
     EXPECT_NE(set.find(part), std::string::npos) << "'" << part << "' not in: " << set;
-  // In the parameter text: named with its line.
+  // In the parameter text: named with its line, the fourth of those appended to the case.
   const std::string text =
     message(slab_text + "subsection Material\n  subsection Permeability\n    subsection Dummy "
                         "J squared\n      set k0 = 20\n    end\n  end\nend\n",
             {});
   std::cout << "k0 = 20 in the text: " << text << std::endl;
-  for (const std::string part : {"Line <36>", "k0", "20", "0...10"})
+  const std::string line =
+    "Line <" + std::to_string(std::count(slab_text.begin(), slab_text.end(), '\n') + 4) + ">";
+  for (const std::string part : {line, std::string("k0"), std::string("20"), std::string("0...10")})
     EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
   EXPECT_EQ(message(slab_text, {"Material/Permeability/Dummy J squared/k0=2e-3"}), "");
 }
@@ -176,19 +163,12 @@ TEST(TransportLawRegistry, ParameterIsRangeChecked)
 TEST(TransportLawRegistry, AssemblyUsesTheLaw)
 {
   register_dummy();
-  const double ls = 1.2, dp = 1e-6, mu = 0.5, lambda = 0.3, k0 = 2e-3;
-  // lambda_z from sigma_zz = 0: mu (1 - lz^-2) + lambda ln(ls^2 lz) lz^-2 = 0, by bisection.
-  double lo = 0.5, hi = 1.5;
-  for (int i = 0; i < 200; ++i)
-    {
-      const double lz   = 0.5 * (lo + hi);
-      const double f    = mu * (1. - 1. / (lz * lz)) + lambda * std::log(ls * ls * lz) / (lz * lz);
-      (f > 0 ? hi : lo) = lz;
-    }
-  const double     lz = 0.5 * (lo + hi);
-  const double     J  = ls * ls * lz;
-  const RunSummary s =
-    run_text(slab(ls, dp, "Dummy J squared"), {"Material/Permeability/Dummy J squared/k0=2e-3"});
+  const cases::PrestretchedSlab slab_case;
+  const double                  ls = slab_case.ls, dp = slab_case.dp, k0 = 2e-3;
+  const double                  lz = slab_case.lambda_z();
+  const double                  J  = ls * ls * lz;
+  const RunSummary              s =
+    run_text(slab("Dummy J squared"), {"Material/Permeability/Dummy J squared/k0=2e-3"});
   const std::size_t last    = s.boundaries.rows.size() - 1;
   const double      Q       = s.boundaries.at(last, "b5_Q");
   const double      Q_exact = ls * ls / lz * k0 * J * J * dp;
@@ -206,40 +186,13 @@ TEST(TransportLawRegistry, AssemblyUsesTheLaw)
 TEST(TransportLawRegistry, JacobianWithTheLaw)
 {
   register_dummy();
-  const std::string text = R"(
-subsection Mesh
-  set Type = box
-  set Box size = 1, 0.8, 1.2
-  set Box subdivisions = 1, 1, 2
-  set Distortion = 0.25
-end
-subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set Law = Dummy J squared
-    subsection Dummy J squared
-      set k0 = 0.05
-    end
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
-subsection Boundary conditions
-  set Displacement = 0 x 0; 2 y 0; 4 z 0; 1 x 0.15 ramp
-  set Pressure = 5 0.05 ramp; 3 0.02 ramp
-  set Fluid pressure = 5 0; 0 0.04 ramp
-end
-)";
-  std::string       report;
-  const double      e = jacobian_error_text(text, {}, 2, 0.05, &report);
+  std::string  report;
+  const double e = jacobian_error_text(cases::jacobian_box_3d(),
+                                       {"Material/Permeability/Law=Dummy J squared",
+                                        "Material/Permeability/Dummy J squared/k0=0.05"},
+                                       2,
+                                       0.05,
+                                       &report);
   std::cout << "3D, Dummy J squared: max over blocks |K - K_FD| / max(|K|, |K_FD|) = " << e
             << std::endl;
   EXPECT_LT(e, 1e-6) << report;

@@ -6,6 +6,7 @@
 
 #include <thrombosim/problems/analytic.h>
 
+#include "../test_cases.h"
 #include "../test_support.h"
 
 #include <gtest/gtest.h>
@@ -231,53 +232,15 @@ namespace
 {
   // A mixture core beside a solid wall with the decoupled, prestretched law (three-field),
   // axisymmetric, distorted cells, a solute; the wall's ends fixed axially.
-  const char *wall_and_mixture = R"(
-subsection Problem
-  set Geometry = axisymmetric
-end
-subsection Mesh
-  set Type = box
-  set Box size = 0.7, 0.6
-  set Box subdivisions = 3, 2
-  set Distortion = 0.2
-  set Region boxes = 1: 0.45 0.7 0 0.6
-  set Solid regions = 1
-end
+  const std::string wall_and_mixture = cases::region_interface_with_solute() + R"(
 subsection Material
-  subsection Ground substance
-    set mu = 0.3
-    set lambda = 0.5
-  end
-  subsection Permeability
-    set p0 = 0.02
-    set p1 = 0.05
-  end
   subsection Solid region
     set Law = decoupled neo-Hookean
     set Axial prestretch = 1.2
   end
 end
-subsection Solutes
-  set Names = a
-  set Temperature = 3000
-  subsection a
-    set d0 = 2e-2
-    set d1 = 3e-2
-    set Initial concentration = 0.5
-  end
-end
-subsection Time
-  set End time = 10
-  set Initial step = 0.5
-end
-subsection Load curves
-  set Curves = ramp: 0 0, 1 1
-end
 subsection Boundary conditions
   set Displacement = 1 r 0; 2 z 0; 3 z 0
-  set Pressure = 3 0.05 ramp
-  set Fluid pressure = 3 0
-  set Concentration = 3 a 1.0 ramp; 100 a 0.8 ramp
 end
 )";
 } // namespace
