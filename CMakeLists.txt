@@ -28,6 +28,7 @@ add_library(thrombosim_lib
   source/base/load_curve.cc
   source/base/interruption.cc
   source/base/text.cc
+  source/base/time_integrator.cc
   source/base/time_stepper.cc
   source/base/time_loop.cc
   source/mesh/mesh_types.cc

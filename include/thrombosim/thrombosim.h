@@ -48,7 +48,14 @@ namespace thrombosim
     unsigned int  steps             = 0;
     unsigned int  failed_steps      = 0;
     unsigned int  newton_iterations = 0;
-    double        wall_seconds      = 0.;
+    /** Converged steps redone smaller because their error estimate was above Time/Tolerance. */
+    unsigned int redone_steps = 0;
+    /**
+     * The sum of the steps' local error estimates (relative, as Time/Tolerance): an estimate
+     * of the global error where errors do not grow; negative when none was estimated.
+     */
+    double error_estimate = -1.;
+    double wall_seconds   = 0.;
     /**
      * Where the wall time went (rank 0's clock, seconds): the assembly of residuals and
      * Jacobians (the constitutive updates at the points included), the linear solves, the

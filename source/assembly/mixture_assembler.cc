@@ -261,9 +261,7 @@ namespace thrombosim
         request.derivatives = with_matrix;
         request.solid       = disc.is_solid(cell);
         evaluate_point(vals[q], grads[q], R, request, e);
-        const Tensor<2, 3>         P  = e.first_piola(L);
-        const std::vector<double> &sn = hist[q]->storage_n;
-
+        const Tensor<2, 3> P = e.first_piola(L);
         for (unsigned int i = 0; i < n; ++i)
           {
             N_val[i] = fv.shape_value(i, q);
@@ -291,7 +289,9 @@ namespace thrombosim
                 double             flux_dot = 0.;
                 for (unsigned int a = 0; a < 3; ++a)
                   flux_dot += gradN[i][a] * e.out[of + a];
-                cell_rhs(i) -= (N_val[i] * (e.out[os] - sn[f]) - step.dt * flux_dot) * w;
+                const double S_hat =
+                  step.a_n * hist[q]->storage_n[f] - step.a_nm1 * hist[q]->storage_nm1[f];
+                cell_rhs(i) -= (N_val[i] * (e.out[os] - S_hat) - step.dt * flux_dot) * w;
               }
           }
 

@@ -92,10 +92,12 @@ namespace thrombosim
         const double t_old      = time();
         const double dt         = time_stepper.next_step();
         unsigned int iterations = 0;
+        double       error      = -1.;
         bool         converged  = false;
         try
           {
             iterations = system.advance(position.step + 1, t_old, dt);
+            error      = system.step_error(dt);
             converged  = true;
           }
         catch (const PhysicsError &e)
@@ -111,9 +113,16 @@ namespace thrombosim
                                    ", t = " + scientific(t_old) + " s)");
               }
           }
+        // Too inaccurate: redone smaller (at the minimum step it is taken as it is).
+        if (converged && time_stepper.too_inaccurate(error) && time_stepper.reject_for_error(error))
+          {
+            system.redo(*this, t_old, dt, error);
+            system.after_attempt(*this, false);
+            continue;
+          }
         if (converged)
           {
-            time_stepper.accept(iterations);
+            time_stepper.accept(iterations, error);
             ++position.step;
             position.cuts = 0;
             system.accept(*this, iterations, dt);

@@ -75,24 +75,55 @@ namespace thrombosim
     // Land on the must-point rather than leave a sliver: within 1.1 steps take it whole,
     // within two steps split the remainder evenly.
     const double remaining = m - t;
-    if (remaining <= 1.1 * dt)
+    const double aim       = aimed_step();
+    if (remaining <= 1.1 * aim)
       return remaining;
-    if (remaining < 2. * dt)
+    if (remaining < 2. * aim)
       return 0.5 * remaining;
+    return aim;
+  }
+
+  double
+  TimeStepper::aimed_step() const
+  {
+    if (s.order == 2 && last_taken > 0.)
+      return std::min(dt, max_bdf2_ratio * last_taken);
     return dt;
   }
 
+  double
+  TimeStepper::error_factor(const double error,
+                            const double taken,
+                            const double lo,
+                            const double hi) const
+  {
+    // The estimate scales with dt^(order + 1), its share with dt; 0.9: a safety margin
+    // against a second redo.
+    const double ratio = std::max(error / allowed_error(taken), 1e-10);
+    const double f     = 0.9 * std::pow(ratio, -1. / s.order);
+    return std::min(std::max(f, lo), hi);
+  }
+
   void
-  TimeStepper::accept(const unsigned int newton_iterations)
+  TimeStepper::accept(const unsigned int newton_iterations, const double error)
   {
     const double taken   = next_step();
     const double m       = next_must_point();
     landed_on_must_point = std::abs(t + taken - m) <= time_eps(m);
     t                    = landed_on_must_point ? m : t + taken;
-    // A step shortened to hit a must-point says nothing about the step size Newton can take.
+    last_taken           = taken;
+    // A step shortened to hit a must-point says nothing about the step size Newton can take
+    // (nor about the one the error allows).
     if (taken >= dt * (1. - 1e-12) || !landed_on_must_point)
       dt = taken;
-    if (newton_iterations <= s.easy_iterations)
+    const bool shortened = taken < dt * (1. - 1e-12) && landed_on_must_point;
+    if (s.tolerance > 0.)
+      {
+        // A step shortened to land says little of the error of the full one: dt stays.
+        if (error >= 0. && !shortened)
+          dt *= error_factor(error, taken, 0.2, s.growth);
+      }
+    else if (newton_iterations <= s.easy_iterations)
       dt *= s.growth;
     if (landed_on_must_point && s.reset_at_must_points)
       dt = s.initial_step;
@@ -125,6 +156,16 @@ namespace thrombosim
     if (taken <= s.min_step * (1. + 1e-12))
       return false;
     dt = std::max(taken * s.cutback, s.min_step);
+    return true;
+  }
+
+  bool
+  TimeStepper::reject_for_error(const double error)
+  {
+    const double taken = next_step();
+    if (taken <= s.min_step * (1. + 1e-12))
+      return false;
+    dt = std::max(taken * error_factor(error, taken, 0.2, 0.9), s.min_step);
     return true;
   }
 } // namespace thrombosim

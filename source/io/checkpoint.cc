@@ -58,7 +58,14 @@ namespace thrombosim
   void
   serialize(Archive &ar, thrombosim::TimeStepper::State &s, const unsigned int)
   {
-    ar &s.t &s.dt &s.landed_on_must_point;
+    ar &s.t &s.dt &s.landed_on_must_point &s.last_taken;
+  }
+
+  template <class Archive>
+  void
+  serialize(Archive &ar, thrombosim::TimeIntegrator::State &s, const unsigned int)
+  {
+    ar &s.steps &s.dt_1 &s.dt_2;
   }
 
   template <class Archive>
@@ -74,6 +81,7 @@ namespace thrombosim
   {
     ar &s.loop.step &s.loop.cuts &s.loop.next_stage &s.loop.stage_start &s.loop.stepper &s.newton;
     ar &s.summary.steps &s.summary.failed_steps &s.summary.newton_iterations;
+    ar &s.summary.redone_steps &s.summary.error_estimate &s.integrator &s.trajectory;
     ar &s.summary.probes &s.summary.boundaries &s.summary.amounts &s.summary.newton;
     ar &s.summary.direction_tables &s.summary.max_generations &s.summary.history_bytes_per_point;
     ar                                                        &s.pvd_records;
@@ -120,7 +128,7 @@ namespace thrombosim
   namespace
   {
     /** Raised when the layout of the payload changes; older checkpoints are then refused. */
-    constexpr unsigned int format_version = 2; // 2: the rate coefficients at t_n
+    constexpr unsigned int format_version = 3; // 2: the rate coefficients at t_n; 3: BDF2's history
     using checkpoint_internal::is_own_checkpoint;
     using checkpoint_internal::magic;
 
@@ -362,9 +370,9 @@ namespace thrombosim
             for (unsigned int q = 0; q < nq; ++q)
               {
                 physics::PointHistory &p = assembler.point_history(cell, q);
-                ar &p.J_n &p.phi_s_n &p.phi_s &p.storage_n;
-                bool                           fibres = p.fibres != nullptr;
-                ar                            &fibres;
+                ar &p.J_n &p.phi_s_n &p.phi_s &p.storage_n &p.storage_nm1;
+                bool                                        fibres = p.fibres != nullptr;
+                ar                                         &fibres;
                 if (fibres)
                   ar &p.fibres->old &p.fibres->trial;
               }
@@ -499,9 +507,9 @@ namespace thrombosim
                 for (unsigned int q = 0; q < nq; ++q)
                   {
                     physics::PointHistory &p = assembler.point_history(cell, q);
-                    ar &p.J_n &p.phi_s_n &p.phi_s &p.storage_n;
-                    bool                           fibres = false;
-                    ar                            &fibres;
+                    ar &p.J_n &p.phi_s_n &p.phi_s &p.storage_n &p.storage_nm1;
+                    bool                                        fibres = false;
+                    ar                                         &fibres;
                     if (fibres != (p.fibres != nullptr))
                       throw InputError("--restart: the checkpoint " + folder +
                                        " has other thrombus cells than this mesh");

@@ -102,6 +102,8 @@ namespace thrombosim
     to.steps                   = summary.steps;
     to.failed_steps            = summary.failed_steps;
     to.newton_iterations       = summary.newton_iterations;
+    to.redone_steps            = summary.redone_steps;
+    to.error_estimate          = summary.error_estimate;
     to.probes                  = summary.probes;
     to.boundaries              = summary.boundaries;
     to.amounts                 = summary.amounts;

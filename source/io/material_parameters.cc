@@ -126,6 +126,8 @@ namespace thrombosim
   {
     TimeStepper::Settings ts = p.time; // the Time section's stepper settings
     ts.start_time            = p.start_time();
+    // Below ten times Newton's update tolerance an error estimate is the solves' noise.
+    ts.error_floor = 10. * p.newton.update_tolerance;
     for (const double b : curves.all_breakpoints())
       ts.must_points.push_back(b);
     if (p.thrombus.fibres && p.thrombus.reactions_start > 0.)

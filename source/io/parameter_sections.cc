@@ -412,6 +412,26 @@ namespace thrombosim
               std::numeric_limits<int>::max(),
               "A run that would need more time steps (at Maximum step, or taken) stops with "
               "a message: a guard against an End time or a Maximum step off by orders.");
+    v.choice<unsigned int>(
+      "Integrator",
+      order,
+      {{"backward Euler", 1u}, {"BDF2", 2u}},
+      "The time integration of the storage terms (J - phi_s, (J - phi_s) c): backward Euler "
+      "(first order; the paper's and FEBio's) or BDF2 with variable steps (second order, "
+      "L-stable; its first step, and the first after a stage sets solutes, is backward "
+      "Euler; a step is at most twice the one before). With BDF2 use Thrombus/Reaction "
+      "integration = trapezoidal, so that the fibres are second order too. Not in the paper.");
+    v.real("Tolerance",
+           tolerance,
+           0.,
+           1.,
+           "The error a run may make, relative to each field's largest norm in the run (as "
+           "Newton's norms), estimated each step by Milne's device (the solution against the "
+           "extrapolation of the last ones): a step to t may make tolerance dt / (t - start), "
+           "about 2.3 tolerance per decade of time; a step above it is redone smaller, the "
+           "next step follows from it, growing at most by the Growth factor, from the Initial "
+           "step. 0: the step is chosen by Newton's iterations (Growth factor, Easy "
+           "iterations, Cutback factor). Not in the paper.");
     v.boolean("Reset step at must points",
               reset_at_must_points,
               "After a must-point (load-curve points included) restart from the initial "

@@ -135,6 +135,26 @@ namespace thrombosim
 
 
 
+  namespace
+  {
+    /** The done line's account of the integrator: "BDF2 at Time/Tolerance = ..., ". */
+    std::string
+    accuracy(const RunLog::Totals &t)
+    {
+      if (t.integrator.empty())
+        return std::string();
+      std::string s = t.integrator;
+      if (t.tolerance > 0.)
+        s += " at Time/Tolerance = " + scientific(t.tolerance) + " (" +
+             std::to_string(t.redone_steps) + " steps redone)";
+      s += ", estimated error " +
+           (t.error_estimate >= 0. ? scientific(t.error_estimate) : std::string("unknown")) + ", ";
+      return s;
+    }
+  } // namespace
+
+
+
   std::string
   RunLog::step_failed_line(const double t, const double dt, const std::string &why)
   {
@@ -176,7 +196,7 @@ namespace thrombosim
            (t.linear_iterations > 0 ? std::to_string(t.linear_iterations) + " linear iterations, " :
                                       std::string()) +
            (t.amg_setups > 0 ? std::to_string(t.amg_setups) + " AMG set-ups, " : std::string()) +
-           scientific(t.wall_seconds) + " s";
+           accuracy(t) + scientific(t.wall_seconds) + " s";
   }
 
 

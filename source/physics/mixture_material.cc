@@ -101,6 +101,7 @@ namespace thrombosim::physics
     h.storage_n.assign(1 + L.n_solutes, 1. - s.phi_s0);
     for (unsigned int k = 0; k < L.n_solutes; ++k)
       h.storage_n[1 + k] *= c0[k];
+    h.storage_nm1 = h.storage_n;
   }
 
 
@@ -275,7 +276,9 @@ namespace thrombosim::physics
         fibre_matrix->commit(*h.fibres);
         h.phi_s = h.fibres->old.phi_s;
       }
-    h.phi_s_n      = h.phi_s;
+    h.phi_s_n = h.phi_s;
+    h.storage_nm1.swap(h.storage_n); // same sizes: storage_n is overwritten below
+    h.storage_n.resize(h.storage_nm1.size());
     h.storage_n[0] = e.out[L.fluid_storage];
     for (unsigned int k = 0; k < L.n_solutes; ++k)
       h.storage_n[1 + k] = e.out[L.solute_storage(k)];

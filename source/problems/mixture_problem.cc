@@ -72,7 +72,10 @@ namespace thrombosim
   void
   MixtureProblem<dim>::set_step(const double t_old, const double t_new, const double dt)
   {
-    step_data.dt = dt;
+    const TimeIntegrator::Weights w = integrator.weights(dt);
+    step_data.dt                    = w.dt_eff;
+    step_data.a_n                   = w.a_n;
+    step_data.a_nm1                 = w.a_nm1;
     set_time(t_new);
     // The part of the step after Thrombus/Reactions start.
     step_data.reaction_dt = reaction_step(par, t_old, t_new);
@@ -204,8 +207,16 @@ namespace thrombosim
     summary.steps        = loop.step();
     summary.wall_seconds = clock.wall_time();
     run_log.end_progress();
-    log_line(RunLog::done_line(
-      RunLog::totals(summary, linear_solver.total_iterations(), linear_solver.amg_setups())));
+    RunLog::Totals totals =
+      RunLog::totals(summary, linear_solver.total_iterations(), linear_solver.amg_setups());
+    if (estimates_errors())
+      {
+        totals.integrator     = integrator.order() == 2 ? "BDF2" : "backward Euler";
+        totals.tolerance      = par.time.tolerance;
+        totals.redone_steps   = summary.redone_steps;
+        totals.error_estimate = summary.error_estimate;
+      }
+    log_line(RunLog::done_line(totals));
     log_line(RunLog::time_line(RunLog::phase_totals(phases, summary), summary.wall_seconds));
   }
 
@@ -230,6 +241,7 @@ namespace thrombosim
         NewtonHistory h;
         newton.solve(*this, solution, h, nullptr);
         commit_history();
+        integrator.accepted(dt); // BDF2: the checked step has its weights
       }
     jacobian_check::perturb(solution, perturbation);
     solution_ghosted = solution;

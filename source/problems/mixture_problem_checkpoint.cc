@@ -13,6 +13,7 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace thrombosim
@@ -46,6 +47,15 @@ namespace thrombosim
     rs.newton      = newton.scales();
     rs.summary     = summary;
     rs.pvd_records = writer.records();
+    rs.integrator  = integrator.state();
+    for (const Vector &y : trajectory)
+      {
+        std::vector<double> owned;
+        owned.reserve(disc.owned.n_elements());
+        for (const auto i : disc.owned)
+          owned.push_back(y[i]);
+        rs.trajectory.push_back(std::move(owned));
+      }
     Timer write_timer;
     checkpoints->write(par.output.directory, rs, solution);
     if (!run_log.is_open())
@@ -83,6 +93,17 @@ namespace thrombosim
     newton.restore(rs.newton);
     rs.restore_summary(summary); // the tables and counters so far; the mesh counts this run's
     writer.restore_records(rs.pvd_records);
+    integrator.restore(rs.integrator);
+    trajectory.clear();
+    for (const std::vector<double> &owned : rs.trajectory)
+      {
+        Vector      y(disc.owned, mpi);
+        std::size_t k = 0;
+        for (const auto i : disc.owned)
+          y[i] = owned.at(k++);
+        y.compress(VectorOperation::insert);
+        trajectory.push_back(std::move(y));
+      }
     solution_ghosted = solution;
     set_time(loop.time());
     return true;

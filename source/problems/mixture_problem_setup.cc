@@ -80,6 +80,9 @@ namespace thrombosim
       set.push_back(bcs.solute_index(name));
     set_stage_solutes(disc, solute_starts(par), set, material.transport().R_theta_Phi, solution);
     solution_ghosted = solution;
+    // A jump of the state: the integrator starts again (backward Euler, no trajectory).
+    integrator.restart();
+    trajectory.clear();
     // The storage terms of the new state: the step after it sees no jump.
     commit_history();
   }

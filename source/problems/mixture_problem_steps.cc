@@ -11,6 +11,7 @@
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
+#include <thrombosim/base/text.h>
 #include <thrombosim/io/history_footprint.h>
 #include <thrombosim/problems/mixture_problem.h>
 
@@ -53,6 +54,19 @@ namespace thrombosim
       reports->record(solution, solution_ghosted, step_data);
     }
     commit_history();
+    integrator.accepted(dt);
+    if (estimates_errors())
+      {
+        // Three solutions serve BDF2's estimate. A must-point where the loads may change
+        // ends the trajectory; its own state is the one before the change.
+        trajectory.insert(trajectory.begin(), solution);
+        if (trajectory.size() > 3)
+          trajectory.pop_back();
+        if (loop.stepper().at_must_point() && par.time.reset_at_must_points)
+          trajectory.clear();
+        if (step_error_estimate >= 0.)
+          summary.error_estimate = std::max(summary.error_estimate, 0.) + step_error_estimate;
+      }
     const unsigned int step = loop.step();
     if (step % par.output.vtu_every == 0 || loop.stepper().at_must_point() ||
         loop.stepper().finished())
@@ -66,6 +80,8 @@ namespace thrombosim
     line.steps_left = loop.remaining_steps();
     line.steps_done = step - first_step;
     run_log.progress(RunLog::step_line(line));
+    if (step_error_estimate >= 0. && run_log.is_open())
+      run_log.file() << "  local error estimate " << scientific(step_error_estimate) << '\n';
     if (!history_report.empty() && run_log.is_open())
       run_log.file() << "  " << history_report << '\n';
   }
@@ -86,6 +102,54 @@ namespace thrombosim
     log_line(RunLog::step_failed_line(t_old + dt, dt, error.what()));
     if (loop.cuts() == 3)
       log_line(RunLog::three_cuts_line(par.newton.max_iterations));
+  }
+
+
+
+  template <int dim>
+  double
+  MixtureProblem<dim>::step_error(const double dt)
+  {
+    step_error_estimate = -1.;
+    if (!estimates_errors())
+      return -1.;
+    // Milne's device (base/time_integrator.h): the solution against the extrapolation of the
+    // last ones, per field relative to the field's largest norm in the run (Newton's scales).
+    const TimeIntegrator::Estimator est = integrator.estimator(dt, trajectory.size());
+    if (est.points == 0)
+      return -1.;
+    Vector difference(solution);
+    for (unsigned int i = 0; i < est.points; ++i)
+      difference.add(-est.c[i], trajectory[i]);
+    std::vector<double> norms;
+    field_norms(difference, true, norms);
+    const std::vector<double> &scale = newton.scales().solution_scale;
+    double                     error = 0.;
+    for (unsigned int f = 0; f < norms.size(); ++f)
+      if (scale[f] > 0.)
+        error = std::max(error, est.factor * norms[f] / scale[f]);
+    step_error_estimate = error;
+    return error;
+  }
+
+
+
+  template <int dim>
+  void
+  MixtureProblem<dim>::redo(const TimeLoop &loop,
+                            const double    t_old,
+                            const double    dt,
+                            const double    error)
+  {
+    ++summary.redone_steps;
+    solution         = saved;
+    solution_ghosted = solution;
+    set_time(t_old);
+    if (run_log.is_open())
+      run_log.file() << "  redone: error estimate " << scientific(error)
+                     << " above Time/Tolerance = " << scientific(par.time.tolerance)
+                     << " (dt = " << scientific(dt)
+                     << "); dt = " << scientific(loop.stepper().next_step()) << '\n';
   }
 
 

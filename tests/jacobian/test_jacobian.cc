@@ -204,3 +204,13 @@ end
 )";
   expect_consistent("axisymmetric regions, traction", regions);
 }
+
+// Requirement (issue 27): with BDF2 (the checked step is the third, omega = 1: the storage
+// enters as S - (4/3 S_n - 1/3 S_{n-1}), the fluxes weigh dt_eff = 2 dt / 3) the Jacobian
+// equals central finite differences too, with the thrombus's reactions and the solutes.
+TEST(Jacobian, ThreeDimensionalThrombusWithBdf2)
+{
+  expect_consistent("3D thrombus with reactions, BDF2",
+                    case_3d + solutes + thrombus,
+                    {"Time/Integrator=BDF2", "Thrombus/Reaction integration=trapezoidal"});
+}

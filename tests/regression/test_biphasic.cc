@@ -13,6 +13,10 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using namespace thrombosim;
 using namespace thrombosim::testing;
@@ -82,19 +86,20 @@ end
   /** Max error of p (bottom, mid) in units of T and of the settlement in units of its final
    *  value, at t = 10, 100, 300, 1000 s. */
   std::pair<double, double>
-  terzaghi_errors(const RunSummary &s)
+  terzaghi_errors(const RunSummary         &s,
+                  const double              T     = 1e-3,
+                  const std::vector<double> times = {10., 100., 300., 1000.})
   {
-    const ref::TerzaghiConsolidation exact(1., 1., 1e-3, 1e-3);
+    const ref::TerzaghiConsolidation exact(1., 1., 1e-3, T);
     double                           ep = 0., es = 0.;
     for (std::size_t r = 0; r < s.probes.rows.size(); ++r)
       {
         const double t = s.probes.at(r, "time");
-        for (const double tc : {10., 100., 300., 1000.})
+        for (const double tc : times)
           if (std::abs(t - tc) < 1e-9)
             {
-              ep =
-                std::max(ep, std::abs(s.probes.at(r, "bottom_p") - exact.pressure(0., t)) / 1e-3);
-              ep = std::max(ep, std::abs(s.probes.at(r, "mid_p") - exact.pressure(0.5, t)) / 1e-3);
+              ep = std::max(ep, std::abs(s.probes.at(r, "bottom_p") - exact.pressure(0., t)) / T);
+              ep = std::max(ep, std::abs(s.probes.at(r, "mid_p") - exact.pressure(0.5, t)) / T);
               es = std::max(es,
                             std::abs(-s.probes.at(r, "top_uz") - exact.settlement(t)) /
                               exact.final_settlement());
@@ -244,6 +249,68 @@ TEST(Terzaghi, ErrorFallsUnderRefinement)
   EXPECT_LT(eff.second, ef.second);
   EXPECT_LT(eff.second, 0.5 * ec.second);
   EXPECT_LT(eff.first, 0.01);
+}
+
+namespace
+{
+  /** Terzaghi at load @p T with constant steps @p dt (must-points on steps) and an integrator. */
+  std::string
+  terzaghi_fixed_steps(const double T, const double dt, const std::string &integrator)
+  {
+    std::ostringstream s;
+    s << R"(
+subsection Time
+  set End time = 1000
+  set Initial step = )"
+      << dt << "\n  set Maximum step = " << dt << R"(
+  set Growth factor = 1
+  set Must points = 100, 300
+  set Reset step at must points = false
+  set Integrator = )"
+      << integrator << R"(
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0
+  set Pressure = 3 )"
+      << T << R"(
+  set Fluid pressure = 3 0
+end
+)";
+    return s.str();
+  }
+} // namespace
+
+// Requirement (issue 27): BDF2 is second order in time on Terzaghi's column, backward Euler
+// first order, against the series. 128 Q2/Q1 cells and a load of 1e-5 MPa (strain 1e-5, so
+// that linear theory holds and the space error, ~2e-5 of T, is below the time error); the
+// errors at t = 100, 300, 1000 s (past the step load's initial layer) for dt = 10 and 5 s.
+TEST(TimeOrder, TerzaghiBdf2IsSecondOrderBackwardEulerFirst)
+{
+  const double                                     T     = 1e-5;
+  const std::vector<double>                        times = {100., 300., 1000.};
+  std::map<std::string, std::pair<double, double>> e;
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    for (const double dt : {10., 5.})
+      e[integrator + std::to_string(int(dt))] =
+        terzaghi_errors(run_text(column(128, terzaghi_fixed_steps(T, dt, integrator))), T, times);
+  const auto order = [&](const std::string &integrator, const bool settlement) {
+    const auto &c = e[integrator + "10"], &f = e[integrator + "5"];
+    return settlement ? std::log2(c.second / f.second) : std::log2(c.first / f.first);
+  };
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    std::cout << integrator << ": p error " << e[integrator + "10"].first << " -> "
+              << e[integrator + "5"].first << " (order " << order(integrator, false)
+              << "), settlement " << e[integrator + "10"].second << " -> "
+              << e[integrator + "5"].second << " (order " << order(integrator, true) << ")"
+              << std::endl;
+  EXPECT_GT(order("backward Euler", false), 0.8);
+  EXPECT_LT(order("backward Euler", false), 1.3);
+  EXPECT_GT(order("backward Euler", true), 0.8);
+  EXPECT_LT(order("backward Euler", true), 1.3);
+  EXPECT_GT(order("BDF2", false), 1.8);
+  EXPECT_GT(order("BDF2", true), 1.8);
+  // At equal steps BDF2 is more than ten times more accurate.
+  EXPECT_LT(e["BDF210"].first, 0.1 * e["backward Euler10"].first);
 }
 
 // Requirement: confined ramp-and-relax at 0.1 % amplitude (bp04 set-up) follows the linear

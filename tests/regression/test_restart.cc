@@ -280,6 +280,23 @@ TEST(Restart, KilledRunsContinueBitForBitOnTwoRanks)
   signal_and_restart(c, "USR1", "10");
 }
 
+// Requirement (issue 27): a second-order run with error-controlled steps (BDF2, its second
+// history level in the points and the trajectory of past solutions in the checkpoint) killed
+// in its steps and checkpoints and restarted gives the uninterrupted run's outputs bit for
+// bit; the done line says it ran at BDF2 with the tolerance, and redid steps, so that the
+// controller's state is part of what is restored.
+TEST(Restart, SecondOrderErrorControlledRunContinuesBitForBit)
+{
+  Case c           = make_case("bdf2", "");
+  c.sets           = "--set \"Time/Integrator=BDF2\" --set \"Time/Tolerance=1e-3\" ";
+  const Result ref = run(c.args("reference"), c.dir, clean_env());
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const std::string log = read_text((c.dir / "reference" / "log.txt").string());
+  EXPECT_NE(log.find("BDF2 at Time/Tolerance = 1.000e-03"), std::string::npos) << log;
+  EXPECT_NE(log.find("  redone: "), std::string::npos);
+  kill_and_restart(c, {"step:3", "step:6", "checkpoint:2", "vtu:5|step:4"}, false);
+}
+
 // Requirement: SIGKILL at moments the program does not choose (seeded random delays, 30 % to
 // 90 % into the uninterrupted run's time loop) leaves no torn file, and the restart
 // still gives the uninterrupted result. Each kill is checked to have happened (timeout's status

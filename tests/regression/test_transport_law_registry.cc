@@ -150,7 +150,8 @@ TEST(TransportLawRegistry, ParameterIsRangeChecked)
   std::cout << "k0 = 20 in the text: " << text << std::endl;
   const std::string line =
     "Line <" + std::to_string(std::count(slab_text.begin(), slab_text.end(), '\n') + 4) + ">";
-  for (const std::string part : {line, std::string("k0"), std::string("20"), std::string("0...10")})
+  for (const std::string &part :
+       {line, std::string("k0"), std::string("20"), std::string("0...10")})
     EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
   EXPECT_EQ(message(slab_text, {"Material/Permeability/Dummy J squared/k0=2e-3"}), "");
 }

@@ -19,6 +19,8 @@ ADDED = {
     "Material/Permeability/Holmes-Mow/kappa": "Holmes-Mow permeability law (issue 26)",
     "Material/Permeability/Holmes-Mow/M": "Holmes-Mow permeability law (issue 26)",
     "Boundary conditions/Traction": "dead-load traction, the boundary-condition registry (issue 26)",
+    "Time/Integrator": "backward Euler or BDF2 (issue 27)",
+    "Time/Tolerance": "error-controlled steps (issue 27)",
 }
 # Selections whose choices a later change extended: the added choices.
 GROWN = {

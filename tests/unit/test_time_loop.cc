@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -32,6 +34,10 @@ namespace
     std::vector<std::pair<std::size_t, double>> stages;   // (stage, time of its start)
     std::vector<unsigned int>                   cuts_at_reject;
     unsigned int                                after = 0, gave_up = 0;
+    std::function<double(double)>               error_of; // dt -> error estimate (empty: none)
+    std::vector<std::pair<double, double>>      redone;   // (dt, error) of each redone step
+    std::vector<double>                         errors_accepted;
+    double                                      last_error = -1.;
 
     void
     enter_stage(const std::size_t k) override
@@ -56,6 +62,7 @@ namespace
     accept(const TimeLoop &l, const unsigned int, const double) override
     {
       accepted.push_back(l.time());
+      errors_accepted.push_back(last_error);
       on_must.push_back(l.stepper().at_must_point());
     }
     void
@@ -73,6 +80,17 @@ namespace
     after_attempt(const TimeLoop &, const bool) override
     {
       ++after;
+    }
+    double
+    step_error(const double dt) override
+    {
+      last_error = error_of ? error_of(dt) : -1.;
+      return last_error;
+    }
+    void
+    redo(const TimeLoop &, const double, const double dt, const double error) override
+    {
+      redone.emplace_back(dt, error);
     }
   };
 
@@ -245,4 +263,89 @@ TEST(TimeLoop, RemainingSteps)
   EXPECT_EQ(again.step(), loop.step());
   EXPECT_EQ(again.time(), loop.time());
   EXPECT_TRUE(again.stepper().finished());
+}
+
+// Requirement (issue 27): with Time/Tolerance the step follows the error estimate, each step
+// allowed its share tol dt / (t_{n+1} - t_start) of the tolerance (so that each decade of
+// time gets about 2.3 tol). For a scripted BDF2 error e = K dt^3: a step above its share is
+// redone with dt max(0.2, 0.9 (share / e)^(1/2)); every accepted step is within its share;
+// the step grows at most by the growth factor and never to more than twice the step before
+// (BDF2's ratio).
+TEST(TimeLoop, ErrorControlledStepsMeetTheTolerance)
+{
+  TimeLoop::Settings s   = settings();
+  s.stepper.order        = 2;
+  s.stepper.tolerance    = 1e-3;
+  s.stepper.end_time     = 40.;
+  s.stepper.max_step     = 10.;
+  s.stepper.initial_step = 4.;
+  s.stepper.min_step     = 1e-3;
+  const double   K       = 1e-4;
+  TimeLoop       loop(s);
+  ScriptedSystem sys;
+  sys.loop     = &loop;
+  sys.error_of = [&](const double dt) { return K * dt * dt * dt; };
+  loop.run(sys);
+  // By hand: the first step's share is the whole tolerance (t_1 - t_start = dt); at dt = 4
+  // the error is 6.4 times it: dt = 4 x 0.9 / sqrt(6.4) = 1.4230, within its share.
+  ASSERT_EQ(sys.redone.size(), 1u);
+  EXPECT_DOUBLE_EQ(sys.redone[0].first, 4.);
+  EXPECT_DOUBLE_EQ(sys.attempts[1].second, 4. * 0.9 / std::sqrt(6.4));
+  ASSERT_EQ(sys.errors_accepted.size(), sys.accepted.size());
+  double t_old = 0.;
+  for (std::size_t i = 0; i < sys.accepted.size(); ++i)
+    {
+      const double dt = sys.accepted[i] - t_old;
+      EXPECT_LE(sys.errors_accepted[i], 1e-3 * dt / sys.accepted[i] * (1. + 1e-12)) << i;
+      t_old = sys.accepted[i];
+    }
+  std::vector<double> taken;
+  for (std::size_t i = 1; i < sys.accepted.size(); ++i)
+    taken.push_back(sys.accepted[i] - sys.accepted[i - 1]);
+  ASSERT_GE(taken.size(), 6u);
+  for (std::size_t i = 1; i < taken.size(); ++i)
+    {
+      EXPECT_LE(taken[i], 2. * taken[i - 1] * (1. + 1e-12));
+      EXPECT_LE(taken[i], s.stepper.growth * taken[i - 1] * (1. + 1e-12));
+    }
+  EXPECT_DOUBLE_EQ(loop.time(), 40.);
+
+  // From a small step the step grows by at most the growth factor.
+  s.stepper.initial_step = 0.1;
+  TimeLoop       small(s);
+  ScriptedSystem sys_small;
+  sys_small.loop     = &small;
+  sys_small.error_of = sys.error_of;
+  small.run(sys_small);
+  EXPECT_TRUE(sys_small.redone.empty());
+  EXPECT_DOUBLE_EQ(sys_small.attempts[1].second, 0.15);
+  EXPECT_DOUBLE_EQ(sys_small.attempts[2].second, 0.225);
+}
+
+// Requirement (issue 27): a BDF2 step is at most twice the step before it, also after a
+// step shortened to land on a must-point (the growth factor alone would allow more).
+TEST(TimeLoop, Bdf2StepRatioIsBounded)
+{
+  TimeLoop::Settings s           = settings();
+  s.stepper.order                = 2;
+  s.stepper.growth               = 3.;
+  s.stepper.must_points          = {2.05};
+  s.stepper.reset_at_must_points = false;
+  TimeLoop       loop(s);
+  ScriptedSystem sys;
+  sys.loop = &loop;
+  loop.run(sys);
+  // By hand: [0, 1] grows dt to 3; the step to 2.05 is 1.05 (shortened, dt stays, grows to
+  // the maximum 4); the next is at most 2 x 1.05.
+  ASSERT_GE(sys.attempts.size(), 3u);
+  EXPECT_NEAR(sys.attempts[1].second, 1.05, 1e-12);
+  EXPECT_NEAR(sys.attempts[2].second, 2.1, 1e-12);
+  // Backward Euler has no such bound: the same run takes the grown step at once.
+  s.stepper.order = 1;
+  TimeLoop       be(s);
+  ScriptedSystem sys_be;
+  sys_be.loop = &be;
+  be.run(sys_be);
+  EXPECT_NEAR(sys_be.attempts[1].second, 1.05, 1e-12);
+  EXPECT_NEAR(sys_be.attempts[2].second, 3.975, 1e-12); // (10 - 2.05) / 2: two even steps
 }

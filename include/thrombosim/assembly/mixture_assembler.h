@@ -44,8 +44,13 @@ namespace thrombosim
   /** What the residual of one step depends on besides the state. */
   struct StepData
   {
-    double    time        = 0.;
-    double    dt          = 1.;
+    double time = 0.;
+    /** The weight of the fluxes and supplies: the step, or BDF2's dt_eff (base/time_integrator.h).
+     */
+    double dt = 1.;
+    /** The storage S enters as S - (a_n S_n - a_nm1 S_{n-1}). */
+    double    a_n         = 1.;
+    double    a_nm1       = 0.;
     double    reaction_dt = 0.; // the part of the step with reactions on
     double    T_a         = 0.; // the active tension at time
     FaceLoads loads;

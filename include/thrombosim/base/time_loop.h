@@ -47,6 +47,23 @@ namespace thrombosim
     virtual void
     accept(const TimeLoop &loop, const unsigned int iterations, const double dt) = 0;
 
+    /**
+     * The local error estimate of the step advance() has just solved, relative as
+     * Time/Tolerance is (base/time_stepper.h); negative when there is none (too few past
+     * steps, or no integrator that estimates it). Called after every converged advance().
+     */
+    virtual double
+    step_error(const double dt)
+    {
+      (void)dt;
+      return -1.;
+    }
+    /**
+     * The step t_old -> t_old + dt converged but its error estimate @p error is above the
+     * tolerance: back to the state at @p t_old; the loop then tries loop.stepper().next_step().
+     */
+    virtual void
+    redo(const TimeLoop &loop, const double t_old, const double dt, const double error) = 0;
     /** Step t_old -> t_old + dt failed with @p error: back to the state at @p t_old. */
     virtual void
     reject(const TimeLoop     &loop,

@@ -25,6 +25,7 @@
 
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
+#include <thrombosim/base/time_integrator.h>
 #include <thrombosim/base/time_loop.h>
 #include <thrombosim/base/time_stepper.h>
 #include <thrombosim/solvers/newton.h>
@@ -45,6 +46,9 @@ namespace thrombosim
     /** The time loop where it stands (step, cuts, stages, the stepper). */
     TimeLoop::State      loop;
     NewtonSolver::Scales newton;
+    /** The integrator's step sizes and this rank's owned entries of the trajectory's solutions. */
+    TimeIntegrator::State            integrator;
+    std::vector<std::vector<double>> trajectory;
     /** The tables, the counters and the Newton histories of the summary. */
     RunSummary                                  summary;
     std::vector<std::pair<double, std::string>> pvd_records;

@@ -118,6 +118,11 @@ namespace thrombosim
       unsigned long linear_iterations = 0;
       unsigned long amg_setups        = 0;
       double        wall_seconds      = 0.;
+      /** Non-empty: the integrator, said with the tolerance and the error estimate. */
+      std::string  integrator;
+      double       tolerance      = 0.; // Time/Tolerance (0: steps by Newton's iterations)
+      unsigned int redone_steps   = 0;
+      double       error_estimate = -1.; // negative: none
     };
     static std::string
     done_line(const Totals &t);

@@ -40,7 +40,8 @@ namespace thrombosim::physics
     double              J_n     = 1.;
     double              phi_s_n = 0.;
     double              phi_s   = 0.;
-    std::vector<double> storage_n; // (J - phi_s) and (J - phi_s) c_i at t_n
+    std::vector<double> storage_n;   // (J - phi_s) and (J - phi_s) c_i at t_n
+    std::vector<double> storage_nm1; // ... at t_{n-1} (BDF2; base/time_integrator.h)
     /** Thrombus cells: the fibre histories (t_n) and the latest end-of-step trial. */
     std::unique_ptr<materials::ReactiveFibrePointState> fibres;
     /** Thrombus cells: the latest fibre evaluation (allocated with fibres). */

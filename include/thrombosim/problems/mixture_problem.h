@@ -27,6 +27,7 @@
 #include <thrombosim/assembly/discretisation.h>
 #include <thrombosim/assembly/mixture_assembler.h>
 #include <thrombosim/base/load_curve.h>
+#include <thrombosim/base/time_integrator.h>
 #include <thrombosim/base/time_loop.h>
 #include <thrombosim/io/checkpoint.h>
 #include <thrombosim/io/checkpoint_policy.h>
@@ -141,8 +142,15 @@ namespace thrombosim
     unsigned int     vtu_step   = 0; // the step of the last VTU output
     unsigned int     first_step = 0; // the first step of this process (a restart's later)
     Vector           saved;          // the state at the start of the step being solved
-    NewtonHistory    newton_history; // ... and its Newton iterations
-    dealii::Timer    clock;          // the time loop's wall time
+    TimeIntegrator   integrator{par.time.order};
+    /**
+     * The solutions at the ends of the last steps, newest first (the step's start first),
+     * on one smooth trajectory (base/time_integrator.h), for the error estimate.
+     */
+    std::vector<Vector> trajectory;
+    double              step_error_estimate = -1.; // of the step just solved
+    NewtonHistory       newton_history;            // ... and its Newton iterations
+    dealii::Timer       clock;                     // the time loop's wall time
 
     /** The step being solved: time, dt, the reaction part of the step, loads. */
     StepData    step_data;
@@ -202,5 +210,15 @@ namespace thrombosim
     give_up(const TimeLoop &loop) override;
     void
     after_attempt(const TimeLoop &loop, const bool converged) override;
+    double
+    step_error(const double dt) override;
+    void
+    redo(const TimeLoop &loop, const double t_old, const double dt, const double error) override;
+    /** Estimates the steps' errors (BDF2, or a tolerance): keeps the trajectory. */
+    bool
+    estimates_errors() const
+    {
+      return integrator.order() > 1 || par.time.tolerance > 0.;
+    }
   };
 } // namespace thrombosim
