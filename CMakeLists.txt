@@ -65,6 +65,7 @@ add_library(thrombosim_lib
   source/solvers/block_preconditioner.cc
   source/solvers/field_layout.cc
   source/solvers/jacobian_check.cc
+  source/solvers/jacobian_reuse.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
   source/io/checkpoint.cc
@@ -147,12 +148,14 @@ function(thrombosim_test name)
 endfunction()
 
 thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
-  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc)
+  tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc
+  tests/unit/test_newton.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE
   THROMBOSIM_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-thrombosim_test(test_regression tests/regression/test_biphasic.cc)
+thrombosim_test(test_regression tests/regression/test_biphasic.cc
+  tests/regression/test_jacobian_reuse.cc)
 thrombosim_test(test_solutes tests/regression/test_solutes.cc tests/regression/test_regions.cc
   tests/regression/test_boundary_registry.cc tests/regression/test_output_fields.cc)
 thrombosim_test(test_jacobian tests/jacobian/test_jacobian.cc)

@@ -48,7 +48,12 @@ namespace thrombosim
     unsigned int  steps             = 0;
     unsigned int  failed_steps      = 0;
     unsigned int  newton_iterations = 0;
-    double        wall_seconds      = 0.;
+    /**
+     * Of this process (a restart counts from 0): the Jacobians assembled, and the numeric
+     * factorisations of the direct solver (klu, mumps; amg counts its set-ups in the log).
+     */
+    unsigned long jacobian_assemblies = 0, factorisations = 0;
+    double        wall_seconds = 0.;
     /**
      * Where the wall time went (rank 0's clock, seconds): the assembly of residuals and
      * Jacobians (the constitutive updates at the points included), the linear solves, the

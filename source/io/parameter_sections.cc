@@ -236,6 +236,7 @@ namespace thrombosim
            "Per field: a residual below this is converged whatever its first value "
            "[N for u, mm^3 for p-tilde].");
     v.boolean("Line search", line_search, "Backtracking on the residual norm.");
+    jacobian_reuse.parameters(v);
     v.leave();
   }
 

@@ -125,6 +125,10 @@ namespace thrombosim
            (t.linear_iterations > 0 ? std::to_string(t.linear_iterations) + " linear iterations, " :
                                       std::string()) +
            (t.amg_setups > 0 ? std::to_string(t.amg_setups) + " AMG set-ups, " : std::string()) +
+           (t.factorisations > 0 ? std::to_string(t.factorisations) + " factorisations, " :
+                                   std::string()) +
+           (t.jacobians > 0 ? std::to_string(t.jacobians) + " Jacobian assemblies, " :
+                              std::string()) +
            scientific(t.wall_seconds) + " s";
   }
 

@@ -63,6 +63,7 @@ namespace thrombosim
     s.update_tolerance   = par.newton.update_tolerance;
     s.absolute_residual  = par.newton.absolute_residual;
     s.line_search        = par.newton.line_search;
+    s.jacobian_reuse     = par.newton.jacobian_reuse;
     return s;
   }
 } // namespace thrombosim

@@ -94,7 +94,10 @@ namespace thrombosim
   {
     TimerOutput::Scope clock(phases, "assembly");
     AssemblyOptions    options;
-    options.with_matrix = with_matrix;
+    options.with_matrix =
+      with_matrix || Utilities::MPI::logical_or(bcs.constraints.has_inhomogeneities(), disc.mpi);
+    if (options.with_matrix)
+      ++summary.jacobian_assemblies;
     assembler.assemble(state, rhs, step_data, options, &jacobian);
   }
 
@@ -102,12 +105,12 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::solve(Vector &rhs, Vector &update)
+  MixtureProblem<dim>::solve(Vector &rhs, Vector &update, const bool refactor)
   {
     try
       {
         TimerOutput::Scope clock(phases, "solve");
-        linear_solver.solve(jacobian, update, rhs);
+        linear_solver.solve(jacobian, update, rhs, refactor);
       }
     catch (const dealii::ExceptionBase &e)
       {

@@ -62,7 +62,9 @@ namespace thrombosim
     totals.failed_steps      = summary.failed_steps;
     totals.linear_iterations = linear_solver.total_iterations();
     totals.amg_setups        = linear_solver.amg_setups();
-    totals.wall_seconds      = summary.wall_seconds;
+    totals.factorisations = summary.factorisations = linear_solver.factorisations();
+    totals.jacobians                               = summary.jacobian_assemblies;
+    totals.wall_seconds                            = summary.wall_seconds;
     log_line(RunLog::done_line(totals));
     const auto phase_seconds = phases.get_summary_data(TimerOutput::total_wall_time);
     const auto seconds_in    = [&](const std::string &phase) {

@@ -96,7 +96,8 @@ namespace thrombosim
   {
     direct_solver.reset();
     direct_problem.reset();
-    direct_matrix = nullptr;
+    direct_matrix     = nullptr;
+    direct_factorised = false;
     block_preconditioner.reset();
     amg_matrix = nullptr;
   }
@@ -112,7 +113,8 @@ namespace thrombosim
   void
   LinearSolver::solve(const TrilinosWrappers::SparseMatrix &A_in,
                       TrilinosWrappers::MPI::Vector        &x,
-                      TrilinosWrappers::MPI::Vector        &b)
+                      TrilinosWrappers::MPI::Vector        &b,
+                      const bool                            refactor)
   {
     x        = 0.;
     last_its = 0;
@@ -124,7 +126,7 @@ namespace thrombosim
     const Settings::Method method =
       amg_gave_up ? direct : resolve(s, A_in.m(), n_ranks, layout.n_fields > 0);
     if (method != Settings::Method::amg)
-      solve_other(method, A_in, x, b);
+      solve_other(method, A_in, x, b, refactor);
     else if (s.method != Settings::Method::automatic)
       solve_amg(A_in, x, b);
     else
@@ -141,7 +143,7 @@ namespace thrombosim
                  " from here on";
           block_preconditioner.reset();
           amg_matrix = nullptr;
-          solve_other(direct, A_in, x, b);
+          solve_other(direct, A_in, x, b, true);
         }
   }
 
@@ -209,7 +211,8 @@ namespace thrombosim
   LinearSolver::solve_other(const Settings::Method                method,
                             const TrilinosWrappers::SparseMatrix &A_in,
                             TrilinosWrappers::MPI::Vector        &x,
-                            TrilinosWrappers::MPI::Vector        &b)
+                            TrilinosWrappers::MPI::Vector        &b,
+                            const bool                            refactor)
   {
     if (method != Settings::Method::iterative)
       {
@@ -232,13 +235,21 @@ namespace thrombosim
                         ExcMessage(std::string("Trilinos was not configured with ") + name));
             const int ierr = direct_solver->SymbolicFactorization();
             AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
-            direct_matrix = &A;
+            direct_matrix     = &A;
+            direct_factorised = false;
           }
         direct_problem->SetLHS(&x.trilinos_vector());
         direct_problem->SetRHS(&b.trilinos_vector());
-        int ierr = direct_solver->NumericFactorization();
-        AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
-        ierr = direct_solver->Solve();
+        if (refactor || !direct_factorised)
+          {
+            // Marked first: a failed factorisation leaves none to reuse.
+            direct_factorised = false;
+            const int ierr    = direct_solver->NumericFactorization();
+            AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
+            direct_factorised = true;
+            ++numeric_factorisations;
+          }
+        const int ierr = direct_solver->Solve();
         AssertThrow(ierr == 0, TrilinosWrappers::SolverDirect::ExcTrilinosError(ierr));
         return;
       }

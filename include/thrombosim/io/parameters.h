@@ -13,6 +13,7 @@
 #include <thrombosim/base/time_loop.h>
 #include <thrombosim/materials/decoupled_neo_hookean_parameters.h>
 #include <thrombosim/materials/reactive_fibre_parameters.h>
+#include <thrombosim/solvers/jacobian_reuse.h>
 
 #include <array>
 #include <memory>
@@ -270,6 +271,8 @@ namespace thrombosim
       double       update_tolerance   = 1e-8;
       double       absolute_residual  = 1e-13;
       bool         line_search        = true;
+      /** When the Jacobian and its factorisation are kept (solvers/jacobian_reuse.h). */
+      JacobianReuse jacobian_reuse;
 
       /** Declares (or reads) the section; the defaults are the initial values above. */
       void

@@ -65,7 +65,10 @@ namespace thrombosim
     static std::string
     step_line(const Step &s);
 
-    /** The counts of a finished run ("done:"); linear solves and AMG set-ups if any. */
+    /**
+     * The counts of a finished run ("done:"); linear iterations, AMG set-ups, factorisations
+     * and Jacobian assemblies if any.
+     */
     struct Totals
     {
       unsigned int  steps             = 0;
@@ -73,6 +76,8 @@ namespace thrombosim
       unsigned int  failed_steps      = 0;
       unsigned long linear_iterations = 0;
       unsigned long amg_setups        = 0;
+      unsigned long factorisations    = 0; // the direct solver's
+      unsigned long jacobians         = 0; // Jacobian assemblies
       double        wall_seconds      = 0.;
     };
     static std::string

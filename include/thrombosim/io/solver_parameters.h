@@ -20,7 +20,7 @@ namespace thrombosim
   LinearSolver::Settings
   linear_solver_settings(const Parameters &par);
 
-  /** Newton's iteration limits, tolerances and line search. */
+  /** Newton's iteration limits, tolerances, line search and Jacobian reuse. */
   NewtonSolver::Settings
   newton_settings(const Parameters &par);
 } // namespace thrombosim

@@ -103,10 +103,15 @@ namespace thrombosim
     }
     void
     set_constraints(const bool homogeneous) override;
+    /**
+     * Also assembles the Jacobian without @p with_matrix where the constraints have
+     * inhomogeneities (a step's first iterate under Jacobian reuse): their share of the rhs
+     * comes with the element matrices (AffineConstraints::distribute_local_to_global).
+     */
     void
     assemble(const bool with_matrix, const Vector &state, Vector &rhs) override;
     void
-    solve(Vector &rhs, Vector &update) override;
+    solve(Vector &rhs, Vector &update, const bool refactor) override;
     void
     field_norms(const Vector        &v,
                 const bool           skip_constrained,

@@ -93,12 +93,18 @@ namespace thrombosim
     explicit LinearSolver(const Settings &settings);
     ~LinearSolver();
 
-    /** x = A^-1 b (b is not changed). Throws PhysicsError if the iterative solver does not
-     * converge. */
+    /**
+     * x = A^-1 b (b is not changed). Throws PhysicsError if the iterative solver does not
+     * converge. Without @p refactor a direct solver solves with the factorisation of an
+     * earlier A (the same matrix object) if it has one, so x is the solution with that
+     * earlier Jacobian (Newton's Jacobian reuse); amg keeps its hierarchies by Amg reuse
+     * either way, and the ILU of iterative is built for every solve.
+     */
     void
     solve(const dealii::TrilinosWrappers::SparseMatrix &A,
           dealii::TrilinosWrappers::MPI::Vector        &x,
-          dealii::TrilinosWrappers::MPI::Vector        &b);
+          dealii::TrilinosWrappers::MPI::Vector        &b,
+          const bool                                    refactor = true);
 
     /**
      * Frees the factorisation while its matrix still exists (Amesos' MUMPS reads the
@@ -140,6 +146,13 @@ namespace thrombosim
       return amg_builds;
     }
 
+    /** klu, mumps: how many numeric factorisations were computed. */
+    unsigned long
+    factorisations() const
+    {
+      return numeric_factorisations;
+    }
+
   private:
     /** FGMRES with the field-split AMG; throws PhysicsError if it does not converge. */
     void
@@ -147,20 +160,24 @@ namespace thrombosim
               dealii::TrilinosWrappers::MPI::Vector        &x,
               dealii::TrilinosWrappers::MPI::Vector        &b);
 
-    /** KLU, MUMPS or GMRES + ILU (@p method resolved). */
+    /** KLU, MUMPS (factorised anew if @p refactor or not yet) or GMRES + ILU. */
     void
     solve_other(Settings::Method                              method,
                 const dealii::TrilinosWrappers::SparseMatrix &A,
                 dealii::TrilinosWrappers::MPI::Vector        &x,
-                dealii::TrilinosWrappers::MPI::Vector        &b);
+                dealii::TrilinosWrappers::MPI::Vector        &b,
+                const bool                                    refactor);
 
     const Settings s;
     /** The direct solver, its linear problem and the matrix it was set up for. */
     std::unique_ptr<Epetra_LinearProblem> direct_problem;
     std::unique_ptr<Amesos_BaseSolver>    direct_solver;
     const Epetra_CrsMatrix               *direct_matrix = nullptr;
-    FieldLayout                           layout;
-    std::unique_ptr<BlockPreconditioner>  block_preconditioner;
+    /** The direct solver holds a numeric factorisation (of direct_matrix's values then). */
+    bool                                 direct_factorised      = false;
+    unsigned long                        numeric_factorisations = 0;
+    FieldLayout                          layout;
+    std::unique_ptr<BlockPreconditioner> block_preconditioner;
     /** The matrix the hierarchy was built for, the iterations of its first solve. */
     const dealii::TrilinosWrappers::SparseMatrix *amg_matrix    = nullptr;
     unsigned int                                  amg_fresh_its = 0;

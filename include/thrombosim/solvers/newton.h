@@ -7,11 +7,15 @@
  * update norms of each field, normalised as in deal.II step-44, and converges on each field:
  * the residual relative to the largest first residual of the run, the update relative to the
  * largest norm the field has had in the run (a field that decays to zero, the pore pressure
- * after consolidation, must not demand ever more digits).
+ * after consolidation, must not demand ever more digits). With Jacobian reuse
+ * (solvers/jacobian_reuse.h) it assembles only the residual and solves with a kept
+ * factorisation while the updates contract, and assembles and factorises the iterate's
+ * Jacobian when they do not: the tests of convergence are the same.
  */
 
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <thrombosim/solvers/jacobian_reuse.h>
 #include <thrombosim/thrombosim.h>
 
 #include <ostream>
@@ -40,9 +44,13 @@ namespace thrombosim
     virtual void
     assemble(const bool with_matrix, const Vector &state, Vector &rhs) = 0;
 
-    /** update = Jacobian^-1 rhs, the constraints distributed. */
+    /**
+     * update = J^-1 rhs, the constraints distributed. J: the Jacobian of the last assembly
+     * with the matrix, factorised for this solve if @p refactor; else the factorisation (or
+     * preconditioner) of an earlier solve is used again, if there is one.
+     */
     virtual void
-    solve(Vector &rhs, Vector &update) = 0;
+    solve(Vector &rhs, Vector &update, const bool refactor) = 0;
 
     /** The 2-norm of each field of @p v (without the constrained dofs if asked). */
     virtual void
@@ -58,11 +66,12 @@ namespace thrombosim
   public:
     struct Settings
     {
-      unsigned int max_iterations     = 0;
-      double       residual_tolerance = 0.;
-      double       update_tolerance   = 0.;
-      double       absolute_residual  = 0.;
-      bool         line_search        = true;
+      unsigned int  max_iterations     = 0;
+      double        residual_tolerance = 0.;
+      double        update_tolerance   = 0.;
+      double        absolute_residual  = 0.;
+      bool          line_search        = true;
+      JacobianReuse jacobian_reuse;
     };
 
     NewtonSolver(const Settings &settings, const unsigned int n_fields);
@@ -97,9 +106,73 @@ namespace thrombosim
     }
 
   private:
+    /** The norms of one solve, per field. */
+    struct Norms
+    {
+      explicit Norms(const unsigned int n_fields);
+      /** The first residuals of the solve (the larger of iterations 0 and 1). */
+      std::vector<double> ref;
+      std::vector<double> residual, solution;
+      /** The last update taken (times the line search's step); infinite before one. */
+      std::vector<double> update;
+    };
+
+    /** The residual's norms into @p n (the first ones also into the references). */
+    void
+    measure_residual(const NonlinearSystem         &system,
+                     const NonlinearSystem::Vector &rhs,
+                     const unsigned int             it,
+                     Norms                         &n);
+
+    /** Every field converged (residual and update); the run's solution scales updated. */
+    bool
+    converged(const Norms &n);
+
+    /** The iteration's relative norms into @p history and @p log; the worst field. */
+    unsigned int
+    record(const std::vector<std::string> &names,
+           const Norms                    &n,
+           const unsigned int              it,
+           NewtonHistory                  &history,
+           std::ostream                   *log) const;
+
+    /**
+     * The update from @p rhs, with the kept factorisation unless @p fresh; one that does not
+     * contract is replaced by the iterate's own (@p fresh then set). Its norms into @p n.
+     */
+    void
+    find_update(NonlinearSystem               &system,
+                const NonlinearSystem::Vector &solution,
+                NonlinearSystem::Vector       &rhs,
+                NonlinearSystem::Vector       &update,
+                bool                          &fresh,
+                Norms                         &n,
+                std::ostream                  *log);
+
+    /** The largest contraction |du_f| / |du_f, last| of the fields not yet converged. */
+    double
+    contraction(const std::vector<double> &update, const Norms &n) const;
+
+    /**
+     * solution += alpha update, alpha halved from 1 until the merit falls (if @p search);
+     * returns alpha. @p rhs_current: whether @p rhs is then -R(solution) (the residual of the
+     * step accepted, with the homogeneous constraints).
+     */
+    double
+    line_search(NonlinearSystem               &system,
+                NonlinearSystem::Vector       &solution,
+                const NonlinearSystem::Vector &update,
+                NonlinearSystem::Vector       &rhs,
+                const Norms                   &n,
+                const bool                     search,
+                bool                          &rhs_current,
+                std::ostream                  *log) const;
+
     const Settings      s;
     const unsigned int  n_fields;
     std::vector<double> solution_scale; // largest field norms of the run
     std::vector<double> residual_run;   // largest first residuals of the run, per field
+    /** Jacobian reuse: the last solve converged on a factorisation the next one may keep. */
+    bool kept_jacobian = false;
   };
 } // namespace thrombosim
