@@ -100,6 +100,13 @@ TEST(RunLog, Lines)
   EXPECT_EQ(RunLog::done_line(t),
             "done: 20 steps, 60 Newton iterations, 1 failed steps, 40 linear iterations, 2 AMG "
             "set-ups, 5.656e+00 s");
+  // The direct solver's factorisations and the Jacobian assemblies (Newton's Jacobian reuse)
+  // after the earlier counts, so that the patterns that read those still match.
+  t.factorisations = 25;
+  t.jacobians      = 31;
+  EXPECT_EQ(RunLog::done_line(t),
+            "done: 20 steps, 60 Newton iterations, 1 failed steps, 40 linear iterations, 2 AMG "
+            "set-ups, 25 factorisations, 31 Jacobian assemblies, 5.656e+00 s");
   RunLog::Phases p;
   p.assembly = 2.36;
   p.solve    = 1.33;
