@@ -19,6 +19,8 @@ ADDED = {
     "Material/Permeability/Holmes-Mow/kappa": "Holmes-Mow permeability law (issue 26)",
     "Material/Permeability/Holmes-Mow/M": "Holmes-Mow permeability law (issue 26)",
     "Boundary conditions/Traction": "dead-load traction, the boundary-condition registry (issue 26)",
+    "Newton/Jacobian reuse": "Newton's Jacobian reuse, modified Newton (issue 27)",
+    "Newton/Jacobian reuse contraction": "Newton's Jacobian reuse, modified Newton (issue 27)",
 }
 # Selections whose choices a later change extended: the added choices.
 GROWN = {
