@@ -196,6 +196,10 @@ namespace thrombosim
            (t.linear_iterations > 0 ? std::to_string(t.linear_iterations) + " linear iterations, " :
                                       std::string()) +
            (t.amg_setups > 0 ? std::to_string(t.amg_setups) + " AMG set-ups, " : std::string()) +
+           (t.factorisations > 0 ? std::to_string(t.factorisations) + " factorisations, " :
+                                   std::string()) +
+           (t.jacobians > 0 ? std::to_string(t.jacobians) + " Jacobian assemblies, " :
+                              std::string()) +
            accuracy(t) + scientific(t.wall_seconds) + " s";
   }
 
@@ -212,7 +216,11 @@ namespace thrombosim
     t.failed_steps      = s.failed_steps;
     t.linear_iterations = linear_iterations;
     t.amg_setups        = amg_setups;
+    t.factorisations    = s.factorisations;
+    t.jacobians         = s.jacobian_assemblies;
     t.wall_seconds      = s.wall_seconds;
+    t.redone_steps      = s.redone_steps;
+    t.error_estimate    = s.error_estimate;
     return t;
   }
 

@@ -98,7 +98,10 @@ namespace thrombosim
   {
     TimerOutput::Scope clock(phases, "assembly");
     AssemblyOptions    options;
-    options.with_matrix = with_matrix;
+    options.with_matrix =
+      with_matrix || Utilities::MPI::logical_or(bcs.constraints.has_inhomogeneities(), disc.mpi);
+    if (options.with_matrix)
+      ++summary.jacobian_assemblies;
     assembler.assemble(state, rhs, step_data, options, &jacobian);
   }
 
@@ -106,12 +109,12 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::solve(Vector &rhs, Vector &update)
+  MixtureProblem<dim>::solve(Vector &rhs, Vector &update, const bool refactor)
   {
     try
       {
         TimerOutput::Scope clock(phases, "solve");
-        linear_solver.solve(jacobian, update, rhs);
+        linear_solver.solve(jacobian, update, rhs, refactor);
       }
     catch (const dealii::ExceptionBase &e)
       {
@@ -204,17 +207,16 @@ namespace thrombosim
   void
   MixtureProblem<dim>::log_end(const TimeLoop &loop)
   {
-    summary.steps        = loop.step();
-    summary.wall_seconds = clock.wall_time();
+    summary.steps          = loop.step();
+    summary.wall_seconds   = clock.wall_time();
+    summary.factorisations = linear_solver.factorisations();
     run_log.end_progress();
     RunLog::Totals totals =
       RunLog::totals(summary, linear_solver.total_iterations(), linear_solver.amg_setups());
     if (estimates_errors())
       {
-        totals.integrator     = integrator.order() == 2 ? "BDF2" : "backward Euler";
-        totals.tolerance      = par.time.tolerance;
-        totals.redone_steps   = summary.redone_steps;
-        totals.error_estimate = summary.error_estimate;
+        totals.integrator = integrator.order() == 2 ? "BDF2" : "backward Euler";
+        totals.tolerance  = par.time.tolerance;
       }
     log_line(RunLog::done_line(totals));
     log_line(RunLog::time_line(RunLog::phase_totals(phases, summary), summary.wall_seconds));

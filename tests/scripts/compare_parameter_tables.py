@@ -21,6 +21,8 @@ ADDED = {
     "Boundary conditions/Traction": "dead-load traction, the boundary-condition registry (issue 26)",
     "Time/Integrator": "backward Euler or BDF2 (issue 27)",
     "Time/Tolerance": "error-controlled steps (issue 27)",
+    "Newton/Jacobian reuse": "Newton's Jacobian reuse, modified Newton (issue 27)",
+    "Newton/Jacobian reuse contraction": "Newton's Jacobian reuse, modified Newton (issue 27)",
 }
 # Selections whose choices a later change extended: the added choices.
 GROWN = {

@@ -108,6 +108,13 @@ TEST(RunLog, Lines)
   EXPECT_EQ(RunLog::done_line(t),
             "done: 20 steps, 60 Newton iterations, 1 failed steps, 40 linear iterations, 2 AMG "
             "set-ups, 5.656e+00 s");
+  // The direct solver's factorisations and the Jacobian assemblies (Newton's Jacobian reuse)
+  // after the earlier counts, so that the patterns that read those still match.
+  t.factorisations = 25;
+  t.jacobians      = 31;
+  EXPECT_EQ(RunLog::done_line(t),
+            "done: 20 steps, 60 Newton iterations, 1 failed steps, 40 linear iterations, 2 AMG "
+            "set-ups, 25 factorisations, 31 Jacobian assemblies, 5.656e+00 s");
   RunLog::Phases p;
   p.assembly = 2.36;
   p.solve    = 1.33;
@@ -246,6 +253,17 @@ TEST(RunLog, TotalsAndPhases)
   EXPECT_EQ(RunLog::done_line(RunLog::totals(summary, 40, 2)),
             "done: 20 steps, 60 Newton iterations, 1 failed steps, 40 linear iterations, 2 AMG "
             "set-ups, 5.656e+00 s");
+  // The summary's factorisations, Jacobian assemblies and error estimate are carried over.
+  summary.factorisations      = 25;
+  summary.jacobian_assemblies = 31;
+  summary.redone_steps        = 3;
+  summary.error_estimate      = 2.5e-3;
+  const RunLog::Totals t      = RunLog::totals(summary, 40, 2);
+  EXPECT_EQ(t.factorisations, 25u);
+  EXPECT_EQ(t.jacobians, 31u);
+  EXPECT_EQ(t.redone_steps, 3u);
+  EXPECT_EQ(t.error_estimate, 2.5e-3);
+  EXPECT_TRUE(t.integrator.empty());
 
   std::ostringstream  unused;
   dealii::TimerOutput timer(unused, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);

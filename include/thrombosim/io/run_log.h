@@ -109,7 +109,10 @@ namespace thrombosim
     static std::string
     checkpoint_line(const Checkpoint &c);
 
-    /** The counts of a finished run ("done:"); linear solves and AMG set-ups if any. */
+    /**
+     * The counts of a finished run ("done:"); linear iterations, AMG set-ups, factorisations
+     * and Jacobian assemblies if any.
+     */
     struct Totals
     {
       unsigned int  steps             = 0;
@@ -117,6 +120,8 @@ namespace thrombosim
       unsigned int  failed_steps      = 0;
       unsigned long linear_iterations = 0;
       unsigned long amg_setups        = 0;
+      unsigned long factorisations    = 0; // the direct solver's
+      unsigned long jacobians         = 0; // Jacobian assemblies
       double        wall_seconds      = 0.;
       /** Non-empty: the integrator, said with the tolerance and the error estimate. */
       std::string  integrator;
@@ -126,7 +131,10 @@ namespace thrombosim
     };
     static std::string
     done_line(const Totals &t);
-    /** The totals of @p s, with the linear solver's iterations and AMG set-ups. */
+    /**
+     * The totals of @p s (its counts, redone steps and error estimate), with the linear solver's
+     * iterations and AMG set-ups; the integrator and tolerance are the caller's.
+     */
     static Totals
     totals(const RunSummary   &s,
            const unsigned long linear_iterations,

@@ -36,7 +36,7 @@ namespace thrombosim
                        const unsigned long n_dofs,
                        const unsigned int  n_ranks);
 
-  /** Newton's iteration limits, tolerances and line search. */
+  /** Newton's iteration limits, tolerances, line search and Jacobian reuse. */
   NewtonSolver::Settings
   newton_settings(const Parameters &par);
 } // namespace thrombosim
