@@ -69,6 +69,7 @@ add_library(thrombosim_lib
   source/solvers/jacobian_reuse.cc
   source/solvers/linear_solver.cc
   source/solvers/newton.cc
+  source/solvers/trajectory.cc
   source/io/checkpoint.cc
   source/io/checkpoint_policy.cc
   source/io/checkpoint_folders.cc
@@ -107,8 +108,8 @@ add_library(thrombosim_lib
   source/problems/meshes.cc
   source/problems/mixture_problem.cc
   source/problems/mixture_problem_checkpoint.cc
-  source/problems/mixture_problem_setup.cc
   source/problems/mixture_problem_steps.cc
+  source/problems/mixture_system.cc
   source/problems/run.cc
   source/problems/run_checks.cc
   source/problems/material_point.cc
@@ -150,7 +151,8 @@ endfunction()
 
 thrombosim_test(test_unit tests/unit/test_base.cc tests/unit/test_analytic.cc
   tests/unit/test_stages.cc tests/unit/test_time_loop.cc tests/unit/test_run_output.cc
-  tests/unit/test_jacobian_check.cc tests/unit/test_newton.cc)
+  tests/unit/test_jacobian_check.cc tests/unit/test_newton.cc
+  tests/unit/test_trajectory.cc)
 thrombosim_test(test_materials tests/unit/test_microsphere.cc tests/unit/test_fibres.cc)
 # The 45-direction data file of ../shared/data, copied into data/ so that a clone is complete.
 target_compile_definitions(test_materials PRIVATE

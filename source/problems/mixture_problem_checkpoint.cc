@@ -13,7 +13,6 @@
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace thrombosim
@@ -44,20 +43,13 @@ namespace thrombosim
       return;
     RunState rs;
     rs.loop        = loop.state();
-    rs.newton      = newton.scales();
+    rs.newton      = system.newton_solver().scales();
     rs.summary     = summary;
     rs.pvd_records = writer.records();
     rs.integrator  = integrator.state();
-    for (const Vector &y : trajectory)
-      {
-        std::vector<double> owned;
-        owned.reserve(disc.owned.n_elements());
-        for (const auto i : disc.owned)
-          owned.push_back(y[i]);
-        rs.trajectory.push_back(std::move(owned));
-      }
+    rs.trajectory  = trajectory.owned_entries(system.discretisation().owned);
     Timer write_timer;
-    checkpoints->write(par.output.directory, rs, solution);
+    checkpoints->write(par.output.directory, rs, system.solution());
     if (!run_log.is_open())
       return;
     // What it cost: the write's wall time and the newest checkpoint's size on disk (rank 0
@@ -66,7 +58,7 @@ namespace thrombosim
     c.seconds = write_timer.wall_time();
     c.bytes   = Checkpoints<dim>::newest_bytes(par.output.directory);
     c.step    = rs.loop.step;
-    c.time    = step_data.time;
+    c.time    = system.step().time;
     c.why     = why;
     run_log.file() << RunLog::checkpoint_line(c) << '\n';
   }
@@ -80,7 +72,7 @@ namespace thrombosim
     RunState                 rs;
     std::vector<std::string> messages;
     const bool               restarted =
-      checkpoints->read(restart_directory, force_restart, rs, solution, messages);
+      checkpoints->read(restart_directory, force_restart, rs, system.solution(), messages);
     for (const std::string &m : messages)
       log_line(m);
     if (!restarted && !restart_if_any)
@@ -90,22 +82,13 @@ namespace thrombosim
       return false;
     loop.restore(rs.loop);
     vtu_step = rs.loop.step;
-    newton.restore(rs.newton);
+    system.newton_solver().restore(rs.newton);
     rs.restore_summary(summary); // the tables and counters so far; the mesh counts this run's
     writer.restore_records(rs.pvd_records);
     integrator.restore(rs.integrator);
-    trajectory.clear();
-    for (const std::vector<double> &owned : rs.trajectory)
-      {
-        Vector      y(disc.owned, mpi);
-        std::size_t k = 0;
-        for (const auto i : disc.owned)
-          y[i] = owned.at(k++);
-        y.compress(VectorOperation::insert);
-        trajectory.push_back(std::move(y));
-      }
-    solution_ghosted = solution;
-    set_time(loop.time());
+    trajectory.restore(rs.trajectory, system.discretisation().owned, mpi);
+    system.update_ghosted();
+    system.set_time(loop.time());
     return true;
   }
 
@@ -126,7 +109,7 @@ namespace thrombosim
         run_log.end_progress();
         const std::string what = CheckpointPolicy::stopped_line(all.signal,
                                                                 loop.step(),
-                                                                step_data.time,
+                                                                system.step().time,
                                                                 par.output.directory);
         log_line(what);
         throw Interrupted(what + "; continue with the same command and --resume");

@@ -1,10 +1,11 @@
 /**
  * @file
  * The mixture problem as the time loop steps it (problems/mixture_problem.h, the SteppedSystem
- * hooks of base/time_loop.h): one backward-Euler step solved by Newton, what a converged step
- * records (tables, fibre history, VTU, the progress line), the return to the last converged
- * state after a failed one, and what stays when the run cannot go on. A stage's start is in
- * mixture_problem_setup.cc, the checkpoints after each attempt in mixture_problem_checkpoint.cc.
+ * hooks of base/time_loop.h): one step of the integrator solved by Newton, what a converged
+ * step records (tables, fibre history, VTU, the progress line, the error estimate's
+ * trajectory), the return to the last converged state after a failed or a redone step, and
+ * what stays when the run cannot go on. A stage's start is in mixture_problem.cc, the
+ * checkpoints after each attempt in mixture_problem_checkpoint.cc.
  */
 
 #include <deal.II/base/timer.h>
@@ -12,7 +13,6 @@
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/base/interruption.h>
 #include <thrombosim/base/text.h>
-#include <thrombosim/io/history_footprint.h>
 #include <thrombosim/problems/mixture_problem.h>
 
 #include <string>
@@ -25,16 +25,14 @@ namespace thrombosim
   unsigned int
   MixtureProblem<dim>::advance(const unsigned int step, const double t_old, const double dt)
   {
-    set_step(t_old, t_old + dt, dt);
-    saved               = solution;
+    system.set_step(t_old, t_old + dt, integrator.weights(dt));
+    saved               = system.solution();
     newton_history      = NewtonHistory();
-    newton_history.time = step_data.time;
+    newton_history.time = system.step().time;
     if (run_log.is_open())
-      run_log.file() << "step " << step << ": t = " << step_data.time << " dt = " << dt << '\n';
-    solution_ghosted = solution;
-    bcs.compute_dirichlet_targets(step_data.time);
+      run_log.file() << "step " << step << ": t = " << system.step().time << " dt = " << dt << '\n';
     const unsigned int its =
-      newton.solve(*this, solution, newton_history, run_log.is_open() ? &run_log.file() : nullptr);
+      system.solve_step(newton_history, run_log.is_open() ? &run_log.file() : nullptr);
     fault_site("step");
     return its;
   }
@@ -45,23 +43,21 @@ namespace thrombosim
   void
   MixtureProblem<dim>::accept(const TimeLoop &loop, const unsigned int iterations, const double dt)
   {
-    set_time(loop.time());
+    system.set_time(loop.time());
     summary.newton_iterations += iterations;
     summary.newton.push_back(newton_history);
     // before the commit: the reactions need the old state
     {
       TimerOutput::Scope scope(phases, "output");
-      reports->record(solution, solution_ghosted, step_data);
+      reports->record(system.solution(), system.ghosted(), system.step());
     }
-    commit_history();
+    system.commit_history();
     integrator.accepted(dt);
     if (estimates_errors())
       {
-        // Three solutions serve BDF2's estimate. A must-point where the loads may change
-        // ends the trajectory; its own state is the one before the change.
-        trajectory.insert(trajectory.begin(), solution);
-        if (trajectory.size() > 3)
-          trajectory.pop_back();
+        // A must-point where the loads may change ends the trajectory; its own state is the
+        // one before the change.
+        trajectory.push(system.solution());
         if (loop.stepper().at_must_point() && par.time.reset_at_must_points)
           trajectory.clear();
         if (step_error_estimate >= 0.)
@@ -73,7 +69,7 @@ namespace thrombosim
       write_vtu(step);
     RunLog::Step line;
     line.step       = step;
-    line.time       = step_data.time;
+    line.time       = system.step().time;
     line.dt         = dt;
     line.newton     = iterations;
     line.elapsed    = clock.wall_time();
@@ -82,8 +78,8 @@ namespace thrombosim
     run_log.progress(RunLog::step_line(line));
     if (step_error_estimate >= 0. && run_log.is_open())
       run_log.file() << "  local error estimate " << scientific(step_error_estimate) << '\n';
-    if (!history_report.empty() && run_log.is_open())
-      run_log.file() << "  " << history_report << '\n';
+    if (!system.history_line().empty() && run_log.is_open())
+      run_log.file() << "  " << system.history_line() << '\n';
   }
 
 
@@ -96,9 +92,8 @@ namespace thrombosim
                               const PhysicsError &error)
   {
     ++summary.failed_steps;
-    solution         = saved;
-    solution_ghosted = solution;
-    set_time(t_old);
+    system.set_state(saved);
+    system.set_time(t_old);
     log_line(RunLog::step_failed_line(t_old + dt, dt, error.what()));
     if (loop.cuts() == 3)
       log_line(RunLog::three_cuts_line(par.newton.max_iterations));
@@ -115,21 +110,14 @@ namespace thrombosim
       return -1.;
     // Milne's device (base/time_integrator.h): the solution against the extrapolation of the
     // last ones, per field relative to the field's largest norm in the run (Newton's scales).
-    const TimeIntegrator::Estimator est = integrator.estimator(dt, trajectory.size());
-    if (est.points == 0)
-      return -1.;
-    Vector difference(solution);
-    for (unsigned int i = 0; i < est.points; ++i)
-      difference.add(-est.c[i], trajectory[i]);
-    std::vector<double> norms;
-    field_norms(difference, true, norms);
-    const std::vector<double> &scale = newton.scales().solution_scale;
-    double                     error = 0.;
-    for (unsigned int f = 0; f < norms.size(); ++f)
-      if (scale[f] > 0.)
-        error = std::max(error, est.factor * norms[f] / scale[f]);
-    step_error_estimate = error;
-    return error;
+    const auto norms = [&](const Vector &v, std::vector<double> &n) {
+      system.field_norms(v, true, n);
+    };
+    step_error_estimate = trajectory.error(system.solution(),
+                                           integrator.estimator(dt, trajectory.size()),
+                                           norms,
+                                           system.newton_solver().scales().solution_scale);
+    return step_error_estimate;
   }
 
 
@@ -142,9 +130,8 @@ namespace thrombosim
                             const double    error)
   {
     ++summary.redone_steps;
-    solution         = saved;
-    solution_ghosted = solution;
-    set_time(t_old);
+    system.set_state(saved);
+    system.set_time(t_old);
     if (run_log.is_open())
       run_log.file() << "  redone: error estimate " << scientific(error)
                      << " above Time/Tolerance = " << scientific(par.time.tolerance)
@@ -169,28 +156,10 @@ namespace thrombosim
 
   template <int dim>
   void
-  MixtureProblem<dim>::commit_history()
-  {
-    TimerOutput::Scope             scope(phases, "history");
-    double                         n_points = 0.;
-    const materials::HistoryMemory memory =
-      assembler.commit_history(solution_ghosted, step_data.reaction_dt, step_data.T_a, n_points);
-    if (!material.fibres())
-      return;
-    const HistoryFootprint footprint = history_footprint(memory, n_points, mpi);
-    summary.max_generations          = footprint.max_generations;
-    summary.history_bytes_per_point  = footprint.bytes_per_point;
-    history_report                   = footprint.line();
-  }
-
-
-
-  template <int dim>
-  void
   MixtureProblem<dim>::write_vtu(const unsigned int step)
   {
     TimerOutput::Scope scope(phases, "output");
-    writer.write(step, solution_ghosted, step_data);
+    writer.write(step, system.ghosted(), system.step());
     vtu_step = step;
   }
 

@@ -1,14 +1,18 @@
 /**
  * @file
  * The library's entry points (thrombosim.h): run() and jacobian_error() read a parameter file
- * and hand it to a MixtureProblem of its dimension (problems/mixture_problem.h).
+ * and hand it to a MixtureProblem of its dimension (problems/mixture_problem.h); the Jacobian
+ * check needs only the mixture (problems/mixture_system.h).
  */
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
 
 #include <thrombosim/base/exceptions.h>
 #include <thrombosim/problems/mixture_problem.h>
+#include <thrombosim/problems/mixture_system.h>
 
+#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -18,6 +22,22 @@ namespace thrombosim
 
   namespace
   {
+    /** The Jacobian check on the mixture alone: no run, no output. */
+    template <int dim>
+    double
+    jacobian_error_of(const Parameters  &par,
+                      const unsigned int steps,
+                      const double       perturbation,
+                      std::string       *report)
+    {
+      RunLog             log(false);
+      RunSummary         summary;
+      TimerOutput        phases(std::cout, TimerOutput::never, TimerOutput::wall_times);
+      MixtureSystem<dim> system(par, log, summary, phases);
+      system.setup();
+      return system.jacobian_error(steps, perturbation, report);
+    }
+
     std::string
     used_parameters(ParameterHandler &prm)
     {
@@ -84,14 +104,7 @@ namespace thrombosim
     ParameterHandler prm;
     Parameters       par = read_parameters(prm, options.input, options.is_text, options.overrides);
     par.output.directory = "";
-    if (par.axisymmetric)
-      {
-        MixtureProblem<2> problem(par, true, "");
-        problem.setup();
-        return problem.jacobian_error(steps, perturbation, report);
-      }
-    MixtureProblem<3> problem(par, true, "");
-    problem.setup();
-    return problem.jacobian_error(steps, perturbation, report);
+    return par.axisymmetric ? jacobian_error_of<2>(par, steps, perturbation, report) :
+                              jacobian_error_of<3>(par, steps, perturbation, report);
   }
 } // namespace thrombosim

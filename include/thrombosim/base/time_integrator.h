@@ -19,7 +19,7 @@
  * C / (C + C_p), with C the step's error constant (1/2 dt^2 for backward Euler,
  * (1 + omega)^2 dt^3 / (6 omega (1 + 2 omega)) for BDF2) and C_p the extrapolation's
  * ((t - t_n)(t - t_{n-1})... / (order + 1)! at t_{n+1}). The solutions are the caller's
- * (problems/mixture_problem.h keeps them); this class holds only the step sizes.
+ * (solvers/trajectory.h keeps them); this class holds only the step sizes.
  */
 
 #include <array>
