@@ -228,17 +228,18 @@ TEST(OcclusiveThrombus, Compaction)
 
 // Requirement (issue 11 item 5, in small): the 3D quarter segment (thrombus_3d.prm) is the
 // axisymmetric problem, its mechanics included. Both on 4 + 1 radial cells (uniform: the 3D
-// core is 2 x 2 cells, the quarter circle 4 chords) and 2 + 1 axial cells, with the same steps
-// and reaction rule, to day 8. Compared, after the stages (day 0) and at day 7: the thrombus's
-// volume change; at r = 0, 0.3 and 0.55 mm on the mid-plane and at z = 1.5 mm the radial and
-// axial displacement and J; c^pl at 3 h, rho_f at day 7, and the fibroblasts near the wall at
-// day 8, a day after they enter. Each tolerance is 2-3 times the largest difference measured
-// between the two on these meshes (the 3D chords hold 2.6 % less cross-section than the circle;
-// doc/thrombus.md, "Axisymmetric and 3D quarter"): volume change 3.7e-5, u_z 6.9e-4 mm
-// (3.5 % of u_z at r = 0.3), u_r 1.9e-4 mm, J 8.7e-4, c^pl 2.2e-7 c_blood, rho_f 9.8e-5,
-// c^fb 1.8e-11 (0.2 % of the wall's). Breaking the 3D run alone (THROMBOSIM_BREAK_3D: the wall
-// prestretch 1.7 -> 1, mu x 10, the half length 2 -> 1.6) moves the volume change by 2e-3,
-// 3e-3 and 2e-4 and u_z at r = 0.3 by 4e-3 to 2e-2 mm.
+// core is 2 x 2 cells, the quarter circle 4 chords) and 2 + 1 axial cells, with the same steps,
+// integrator and reaction rule (backward Euler from 60 s growing by 1.5, as both files had it
+// when the tolerances were measured; thrombus.prm's default is BDF2 since issue 27), to day 8.
+// Compared, after the stages (day 0) and at day 7: the thrombus's volume change; at r = 0, 0.3 and
+// 0.55 mm on the mid-plane and at z = 1.5 mm the radial and axial displacement and J; c^pl at 3 h,
+// rho_f at day 7, and the fibroblasts near the wall at day 8, a day after they enter. Each
+// tolerance is 2-3 times the largest difference measured between the two on these meshes (the 3D
+// chords hold 2.6 % less cross-section than the circle; doc/thrombus.md, "Axisymmetric and 3D
+// quarter"): volume change 3.7e-5, u_z 6.9e-4 mm (3.5 % of u_z at r = 0.3), u_r 1.9e-4 mm,
+// J 8.7e-4, c^pl 2.2e-7 c_blood, rho_f 9.8e-5, c^fb 1.8e-11 (0.2 % of the wall's). Breaking the 3D
+// run alone (THROMBOSIM_BREAK_3D: the wall prestretch 1.7 -> 1, mu x 10, the half length 2 -> 1.6)
+// moves the volume change by 2e-3, 3e-3 and 2e-4 and u_z at r = 0.3 by 4e-3 to 2e-2 mm.
 TEST(OcclusiveThrombus, ThreeDQuarterIsTheAxisymmetricProblem)
 {
   const std::vector<std::string> sets = {"Mesh/Vessel/Thrombus radial cells=4",
@@ -247,6 +248,9 @@ TEST(OcclusiveThrombus, ThreeDQuarterIsTheAxisymmetricProblem)
                                          "Mesh/Vessel/Thrombus axial cells=2",
                                          "Mesh/Vessel/Wall axial cells=1",
                                          "Time/Maximum step=43200",
+                                         "Time/Integrator=backward Euler",
+                                         "Time/Initial step=60",
+                                         "Time/Growth factor=1.5",
                                          "Thrombus/Reaction integration=trapezoidal",
                                          "Time/End time=691200"};
   auto                           s2 = sets, s3 = sets;
