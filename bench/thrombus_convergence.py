@@ -41,6 +41,7 @@ LEVELS = [("h", ("120", "2", "43200")), ("h/2", ("60", "1.5", "21600")),
 INTEGRATORS = {"BE": "backward Euler", "BDF2": "BDF2"}
 # --bdf2: few-step runs of the default mesh, BDF2 (the examples' other settings).
 CANDIDATES = {
+    "1 h, x1.5, 1.5 d (the default)": ["Time/Tolerance=0"],
     "1200 s, x2, 2 d": ["Time/Tolerance=0", "Time/Initial step=1200", "Time/Growth factor=2",
                         "Time/Maximum step=172800"],
     "1 h, x2, 1 d": ["Time/Tolerance=0", "Time/Initial step=3600", "Time/Growth factor=2",
