@@ -418,12 +418,18 @@ TEST(Restart, ThrombusKilledInItsStagesAndAfterDay7ContinuesBitForBit)
   std::cout << "stages end after steps " << pressure << ", " << platelets << ", " << platelets + 1
             << "; the first step after day 7 is " << day7 << " of " << rows.size() - 1 << '\n';
   const auto step = [](const unsigned int n) { return "step:" + std::to_string(n); };
-  // checkpoint k is written after step 4 k: the first one inside the platelet stage
-  const std::string torn = "checkpoint:" + std::to_string(pressure / 4 + 1);
-  kill_and_restart(
-    c,
-    {step(pressure - 2), step(platelets + 1), torn + "|" + step(day7 + 1), step(day7 + 2)},
-    false);
+  // checkpoint k is written after step 4 k: the first one inside the platelet stage; torn,
+  // the restart resumes from the one before (after step 4 (k - 1)) and counts its steps from
+  // there: its kill is at the first step after day 7 too (with the backward-Euler steps of
+  // before issue 27 the count from 1 also lay within the run; with BDF2's fewer it did not).
+  const std::string  torn    = "checkpoint:" + std::to_string(pressure / 4 + 1);
+  const unsigned int resumed = 4 * (pressure / 4);
+  kill_and_restart(c,
+                   {step(pressure - 2),
+                    step(platelets + 1),
+                    torn + "|" + step(day7 + 1 - resumed),
+                    step(day7 + 2)},
+                   false);
 }
 
 // Requirement: a damaged newest checkpoint (a flipped byte) is detected by its checksum and
