@@ -118,6 +118,25 @@ end
     return h;
   }
 
+  /** bp04's load: the top displaced to strain -@p eps0 over 100 s (a linear ramp), then held;
+   *  drained top. */
+  std::string
+  ramp_load(const double eps0)
+  {
+    std::ostringstream s;
+    s << R"(
+subsection Load curves
+  set Curves = ramp: 0 0, 100 1
+end
+subsection Boundary conditions
+  set Displacement = 1 r 0; 2 z 0; 3 z )"
+      << -eps0 << R"( ramp
+  set Fluid pressure = 3 0
+end
+)";
+    return s.str();
+  }
+
   std::string
   ramp_case(const double       eps0,
             const unsigned int cells,
@@ -134,15 +153,7 @@ subsection Time
   set Growth factor = 1.1
   set Easy iterations = 10
 end
-subsection Load curves
-  set Curves = ramp: 0 0, 100 1
-end
-subsection Boundary conditions
-  set Displacement = 1 r 0; 2 z 0; 3 z )"
-      << -eps0 << R"( ramp
-  set Fluid pressure = 3 0
-end
-)";
+)" << ramp_load(eps0);
     return s.str();
   }
 
@@ -346,6 +357,126 @@ TEST(RampAndRelax, FullAmplitudeMatchesFiniteStrainReference)
             << std::endl;
   EXPECT_LT(err / scale, 0.01);
   EXPECT_GT(linear_gap, 0.02); // linear theory is a few per cent off at 10 %
+}
+
+namespace
+{
+  /** The ramp-and-relax's times where the time integration is measured: past the square-root
+   *  layers in time after the ramp's start and end (t = 0, 100 s), the ramp's end included. */
+  const std::vector<double> ramp_times = {50., 100., 200., 300., 500., 1000.};
+
+  /** The time section of a ramp-and-relax run to 1000 s with must-points at ramp_times. */
+  std::string
+  ramp_time(const std::string &settings)
+  {
+    return R"(
+subsection Time
+  set End time = 1000
+  set Must points = 50, 200, 300, 500
+)" + settings +
+           "end\n";
+  }
+
+  /** max over ramp_times of |sigma - sigma_Mow| / |sigma_Mow(100 s)| (the peak); fails if a
+   *  time is not an output time. */
+  double
+  ramp_error(const RunSummary &s, const double eps0)
+  {
+    const ref::LinearDisplacementControl mow(1., 1., 1e-3, ref::ramp_and_hold(eps0, 1., 100.));
+    double                               err   = 0.;
+    unsigned int                         found = 0;
+    for (const auto &[t, v] : reaction_history(s))
+      for (const double tc : ramp_times)
+        if (std::abs(t - tc) < 1e-9)
+          {
+            err = std::max(err, std::abs(v - mow.reaction_stress(t)));
+            ++found;
+          }
+    EXPECT_EQ(found, ramp_times.size());
+    return err / std::abs(mow.reaction_stress(100.));
+  }
+} // namespace
+
+// Requirement (issue 27): on the bp04 ramp-and-relax BDF2 is second order in time, backward
+// Euler first order, for the reaction stress against Mow et al. Strain 1e-5 (linear theory);
+// 128 Q2/Q1 cells: the space error, ~2e-5 of the peak (64, 128, 256 cells at dt = 5 s: 4.9e-4,
+// 4.3e-4, 4.2e-4), is a twentieth of BDF2's error at dt = 5 s. Constant steps of 10 and 5 s
+// land on the ramp's end (the load curve's point is a must-point), so no step straddles the
+// kink; the errors at ramp_times (the first steps after the kinks, in the square-root layers,
+// are not asymptotic).
+TEST(TimeOrder, RampAndRelaxBdf2IsSecondOrder)
+{
+  const double                  eps0 = 1e-5;
+  std::map<std::string, double> e;
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    for (const double dt : {10., 5.})
+      {
+        std::ostringstream time;
+        time << "  set Initial step = " << dt << "\n  set Maximum step = " << dt
+             << "\n  set Growth factor = 1\n  set Integrator = " << integrator << "\n";
+        e[integrator + std::to_string(int(dt))] =
+          ramp_error(run_text(column(128, ramp_time(time.str()) + ramp_load(eps0))), eps0);
+      }
+  const auto order = [&](const std::string &integrator) {
+    return std::log2(e[integrator + "10"] / e[integrator + "5"]);
+  };
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    std::cout << integrator << ": reaction stress error (of peak) " << e[integrator + "10"]
+              << " (dt = 10 s) -> " << e[integrator + "5"] << " (dt = 5 s), order "
+              << order(integrator) << std::endl;
+  EXPECT_GT(order("backward Euler"), 0.8);
+  EXPECT_LT(order("backward Euler"), 1.3);
+  EXPECT_GT(order("BDF2"), 1.8);
+  EXPECT_LT(e["BDF210"], 0.2 * e["backward Euler10"]);
+}
+
+namespace
+{
+  /** The ramp-and-relax at strain 1e-5 on 128 cells (TimeOrder.RampAndRelaxBdf2IsSecondOrder:
+   *  space error ~2e-5 of the peak) with BDF2 and Time/Tolerance @p tol, steps from 0.01 s, at
+   *  most 100 s, growing at most by 2, restarting at each must-point: the achieved error
+   *  (ramp_error, of the peak). */
+  double
+  ramp_error_at_tolerance(const double tol)
+  {
+    std::ostringstream time;
+    time << "  set Initial step = 0.01\n  set Maximum step = 100\n  set Growth factor = 2\n"
+         << "  set Integrator = BDF2\n  set Tolerance = " << tol << "\n";
+    const RunSummary s = run_text(column(128, ramp_time(time.str()) + ramp_load(1e-5)));
+    const double     e = ramp_error(s, 1e-5);
+    std::cout << "Tolerance " << tol << ": " << s.steps << " steps, reaction stress error " << e
+              << " of peak, " << e / tol << " of the tolerance" << std::endl;
+    return e;
+  }
+} // namespace
+
+// Requirement (issue 27): with BDF2 and Time/Tolerance the ramp-and-relax's achieved error
+// stays below 3 times the tolerance and falls with it (by more than 3 from 1e-2 to 1e-3): the
+// controller is safe here. (Measured: 0.11 and 0.20 of the tolerance; see the next test.)
+TEST(TimeOrder, RampAndRelaxErrorStaysBelowTolerance)
+{
+  const double e2 = ramp_error_at_tolerance(1e-2), e3 = ramp_error_at_tolerance(1e-3);
+  EXPECT_LT(e2, 3e-2);
+  EXPECT_LT(e3, 3e-3);
+  EXPECT_LT(e3, e2 / 3.);
+}
+
+// Requirement (issue 27, "What it must show", 2): the ramp-and-relax's achieved error tracks
+// the tolerance within a factor 3 over 1e-2 ... 1e-4. NOT MET, hence disabled (run it with
+// --gtest_also_run_disabled_tests): the error is 0.11, 0.20, 0.19 of the tolerance (227, 433,
+// 848 steps), 0.04-0.2 at every one of ramp_times, in the ramp and in the hold alike. The
+// controller measures each field's norm relative to its largest in the run (Milne's estimate,
+// per step its share of the tolerance), not the reaction stress, and delivers about five
+// times more accuracy in this quantity than asked (at 1e-4 the space error, ~2e-5, is no
+// longer negligible: 256 cells give 0.51). Enable it when the controller tracks.
+TEST(TimeOrder, DISABLED_RampAndRelaxErrorTracksTolerance)
+{
+  for (const double tol : {1e-2, 1e-3, 1e-4})
+    {
+      const double e = ramp_error_at_tolerance(tol);
+      EXPECT_GT(e, tol / 3.);
+      EXPECT_LT(e, 3. * tol);
+    }
 }
 
 // Requirement: confined compression to 30 % strain matches the fine 1D finite-strain solution

@@ -10,7 +10,10 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 using namespace thrombosim;
 using namespace thrombosim::testing;
@@ -74,14 +77,18 @@ end
     return 1. - terzaghi.pressure(1. - z, t);
   }
 
+  /** The largest |c - c_series| at z = 0.25, 0.5, 1 at @p times after @p t0. */
   double
-  slab_error(const RunSummary &s, const double D, const double t0 = 0.)
+  slab_error(const RunSummary          &s,
+             const double               D,
+             const double               t0    = 0.,
+             const std::vector<double> &times = {50., 100., 200., 500.})
   {
     double err = 0.;
     for (std::size_t r = 0; r < s.probes.rows.size(); ++r)
       {
         const double t = s.probes.at(r, "time") - t0;
-        for (const double tc : {50., 100., 200., 500.})
+        for (const double tc : times)
           if (std::abs(t - tc) < 1e-9)
             for (const auto &[name, z] :
                  {std::make_pair("q1", 0.25), std::make_pair("q2", 0.5), std::make_pair("q3", 1.)})
@@ -91,20 +98,11 @@ end
     return err;
   }
 
+  /** Crank's slab on @p cells cells, its time section @p time: c = 1 held on z = 0. */
   std::string
-  slab_case(const unsigned int cells, const double dt_max, const std::string &more = "")
+  slab_setup(const unsigned int cells, const std::string &time, const std::string &more = "")
   {
-    std::ostringstream s;
-    s << column(cells, std::string(rigid) + more) << R"(
-subsection Time
-  set End time = 500
-  set Initial step = 0.1
-  set Maximum step = )"
-      << dt_max << R"(
-  set Growth factor = 1.2
-  set Easy iterations = 10
-  set Must points = 50, 100, 200
-end
+    return column(cells, std::string(rigid) + more) + time + R"(
 subsection Boundary conditions
   set Displacement = 1 r 0; 1 z 0; 2 r 0; 2 z 0; 3 r 0; 3 z 0
   set Fluid pressure = 3 0
@@ -114,7 +112,24 @@ subsection Output
   set Probes = q1: 0.1 0.25; q2: 0.1 0.5; q3: 0.1 1
 end
 )";
-    return s.str();
+  }
+
+  std::string
+  slab_case(const unsigned int cells, const double dt_max, const std::string &more = "")
+  {
+    std::ostringstream s;
+    s << R"(
+subsection Time
+  set End time = 500
+  set Initial step = 0.1
+  set Maximum step = )"
+      << dt_max << R"(
+  set Growth factor = 1.2
+  set Easy iterations = 10
+  set Must points = 50, 100, 200
+end
+)";
+    return slab_setup(cells, s.str(), more);
   }
 } // namespace
 
@@ -130,6 +145,44 @@ TEST(SoluteDiffusion, SlabMatchesSeriesAndConverges)
             << " (40 cells, dt <= 1) of the step" << std::endl;
   EXPECT_LT(ef, 0.005);
   EXPECT_LT(ef, 0.7 * ec);
+}
+
+// Requirement (issue 27): on the 1D diffusion slab (bs01) BDF2 is second order in time,
+// backward Euler first order, against the series. 160 cells: the space error, ~1e-5 of the
+// step (at the far face, z = 1, where the front arrives; 80 cells: 4e-5), is a tenth of BDF2's
+// error at dt = 5 s. Constant steps of 10 and 5 s (the must-points 50, 100, 200 s on steps);
+// the errors at t = 100, 200, 500 s, past the concentration step's initial layer (as on
+// Terzaghi's column, the same problem).
+TEST(TimeOrder, DiffusionBdf2IsSecondOrder)
+{
+  std::map<std::string, double> e;
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    for (const double dt : {10., 5.})
+      {
+        std::ostringstream time;
+        time << R"(
+subsection Time
+  set End time = 500
+  set Initial step = )"
+             << dt << "\n  set Maximum step = " << dt << R"(
+  set Growth factor = 1
+  set Must points = 50, 100, 200
+  set Integrator = )"
+             << integrator << "\nend\n";
+        e[integrator + std::to_string(int(dt))] =
+          slab_error(run_text(slab_setup(160, time.str())), 1e-3, 0., {100., 200., 500.});
+      }
+  const auto order = [&](const std::string &integrator) {
+    return std::log2(e[integrator + "10"] / e[integrator + "5"]);
+  };
+  for (const std::string integrator : {"backward Euler", "BDF2"})
+    std::cout << integrator << ": concentration error (of the step) " << e[integrator + "10"]
+              << " (dt = 10 s) -> " << e[integrator + "5"] << " (dt = 5 s), order "
+              << order(integrator) << std::endl;
+  EXPECT_GT(order("backward Euler"), 0.8);
+  EXPECT_LT(order("backward Euler"), 1.3);
+  EXPECT_GT(order("BDF2"), 1.8);
+  EXPECT_LT(e["BDF210"], 0.2 * e["backward Euler10"]);
 }
 
 // Requirement: with deformation and flow, the change of the total solute amount equals the
