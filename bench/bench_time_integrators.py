@@ -377,7 +377,7 @@ def orders():
 
 EXAMPLES = {
     "terzaghi": ("examples/terzaghi/terzaghi.prm", 2000., lambda out: example_terzaghi_error(out)),
-    "diffusion": ("examples/diffusion/diffusion.prm", 500., diffusion_error),
+    "diffusion": ("examples/diffusion/slab.prm", 500., diffusion_error),
 }
 
 
