@@ -289,9 +289,9 @@ namespace thrombosim
                 double             flux_dot = 0.;
                 for (unsigned int a = 0; a < 3; ++a)
                   flux_dot += gradN[i][a] * e.out[of + a];
-                const double S_hat =
-                  step.a_n * hist[q]->storage_n[f] - step.a_nm1 * hist[q]->storage_nm1[f];
-                cell_rhs(i) -= (N_val[i] * (e.out[os] - S_hat) - step.dt * flux_dot) * w;
+                const double dS = (e.out[os] - hist[q]->storage_n[f]) -
+                                  step.a_nm1 * (hist[q]->storage_n[f] - hist[q]->storage_nm1[f]);
+                cell_rhs(i) -= (N_val[i] * dS - step.dt * flux_dot) * w;
               }
           }
 

@@ -127,7 +127,6 @@ namespace thrombosim
                                const TimeIntegrator::Weights &w)
   {
     step_data.dt    = w.dt_eff;
-    step_data.a_n   = w.a_n;
     step_data.a_nm1 = w.a_nm1;
     set_time(t_new);
     // The part of the step after Thrombus/Reactions start.

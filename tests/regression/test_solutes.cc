@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -183,6 +185,39 @@ subsection Time
   EXPECT_LT(order("backward Euler"), 1.3);
   EXPECT_GT(order("BDF2"), 1.8);
   EXPECT_LT(e["BDF210"], 0.2 * e["backward Euler10"]);
+}
+
+// Requirement (issue 27): BDF2 with error-controlled steps runs the rigid slab to its end: a
+// constant storage (the rigid matrix's J - phi_s) gives exactly no source at any step ratio,
+// so the displacement stays exactly 0 (before, BDF2's weights left a round-off source that
+// made u noise, its relative error estimate never fell and the steps were cut to the minimum);
+// the concentration within 3 tolerances of the series at t = 50, 100, 200, 500 s.
+TEST(TimeOrder, ErrorControlledBdf2OnTheRigidSlab)
+{
+  const double     tol   = 1e-2;
+  const RunSummary s     = run_text(slab_setup(40, R"(
+subsection Time
+  set End time = 500
+  set Initial step = 0.1
+  set Maximum step = 50
+  set Growth factor = 2
+  set Must points = 50, 100, 200
+  set Integrator = BDF2
+  set Tolerance = 1e-2
+end
+)"));
+  double           u_max = 0.;
+  for (std::size_t r = 0; r < s.probes.rows.size(); ++r)
+    for (const std::string probe : {"q1", "q2", "q3"})
+      for (const std::string c : {"_ur", "_uz"})
+        u_max = std::max(u_max, std::abs(s.probes.at(r, probe + c)));
+  const double e = slab_error(s, 1e-3);
+  std::cout << "rigid slab, BDF2 at Time/Tolerance = " << tol << ": " << s.steps << " steps ("
+            << s.redone_steps << " redone), concentration error " << e << " of the step, max |u| "
+            << u_max << std::endl;
+  EXPECT_EQ(u_max, 0.);
+  EXPECT_LT(e, 3. * tol);
+  EXPECT_LT(s.steps, 200u);
 }
 
 // Requirement: with deformation and flow, the change of the total solute amount equals the

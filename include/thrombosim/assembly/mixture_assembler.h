@@ -48,8 +48,12 @@ namespace thrombosim
     /** The weight of the fluxes and supplies: the step, or BDF2's dt_eff (base/time_integrator.h).
      */
     double dt = 1.;
-    /** The storage S enters as S - (a_n S_n - a_nm1 S_{n-1}). */
-    double    a_n         = 1.;
+    /**
+     * The storage S enters as S - (a_n S_n - a_nm1 S_{n-1}) (base/time_integrator.h), written
+     * as its differences (S - S_n) - a_nm1 (S_n - S_{n-1}) (a_n = 1 + a_nm1), so that a
+     * constant storage gives exactly 0 whatever the step ratio (BDF2's weights are not exact
+     * in floating point).
+     */
     double    a_nm1       = 0.;
     double    reaction_dt = 0.; // the part of the step with reactions on
     double    T_a         = 0.; // the active tension at time
